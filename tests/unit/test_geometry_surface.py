@@ -38,7 +38,9 @@ def test_biconvex_root_to_tip_blends_linearly(wing):
     np.testing.assert_allclose(zu, expected, rtol=1e-14, atol=1e-16)
     np.testing.assert_allclose(zl, -expected, rtol=1e-14, atol=1e-16)
     # Root and tip are exactly the root and tip sections
-    np.testing.assert_allclose(surf.surface_z(XC, 0.0)[0], 2.0 * biconvex(0.0565).half_thickness(XC), rtol=1e-15, atol=0)
+    np.testing.assert_allclose(
+        surf.surface_z(XC, 0.0)[0], 2.0 * biconvex(0.0565).half_thickness(XC), rtol=1e-15, atol=0
+    )
     np.testing.assert_allclose(
         surf.surface_z(XC, wing.semispan)[0], 1.0 * biconvex(0.04).half_thickness(XC), rtol=1e-15, atol=0
     )
@@ -144,7 +146,10 @@ def test_defaults_and_immutability(wing):
         (dict(twist_deg=(1.0,)), "twist_deg"),
         (dict(twist_deg=(1.0, np.nan)), "twist_deg"),
         (dict(incidence_deg="up"), "incidence_deg"),
-        (dict(control_surfaces=(ControlSurface("f", 0.7, 0.0, 1.0), ControlSurface("f", 0.8, 1.0, 2.0))), "control_surfaces"),
+        (
+            dict(control_surfaces=(ControlSurface("f", 0.7, 0.0, 1.0), ControlSurface("f", 0.8, 1.0, 2.0))),
+            "control_surfaces",
+        ),
         (dict(control_surfaces=(ControlSurface("f", 0.7, 0.0, 5.0),)), "control_surfaces"),
     ],
 )

@@ -82,7 +82,7 @@ class Planform:
                 raise GeometryError(name, f"must be a 1-D sequence of finite numbers; got shape {a.shape}")
             bad = np.flatnonzero(~np.isfinite(a))
             if bad.size:
-                raise GeometryError(name, f"must be finite at every station; got {a[bad[0]]!r} at index {bad[0]}")
+                raise GeometryError(name, f"must be finite at every station; got {a[bad[0]]} at index {bad[0]}")
             arrays[name] = a
         y, x_le, chord = arrays["y"], arrays["x_le"], arrays["chord"]
         if y.size < 2:
@@ -91,14 +91,18 @@ class Planform:
             if arrays[name].size != y.size:
                 raise GeometryError(name, f"must have one value per y station ({y.size}); got {arrays[name].size}")
         if y[0] != 0.0:
-            raise GeometryError("y", f"must start at the root, y[0] = 0; got y[0] = {y[0]!r}")
+            raise GeometryError("y", f"must start at the root, y[0] = 0; got y[0] = {y[0]:.12g}")
         steps = np.diff(y)
         if np.any(steps <= 0.0):
             k = int(np.flatnonzero(steps <= 0.0)[0])
-            raise GeometryError("y", f"must be strictly increasing; y[{k}] = {y[k]!r} >= y[{k + 1}] = {y[k + 1]!r}")
+            raise GeometryError(
+                "y", f"must be strictly increasing; y[{k}] = {y[k]:.12g} >= y[{k + 1}] = {y[k + 1]:.12g}"
+            )
         if np.any(chord <= 0.0):
             k = int(np.flatnonzero(chord <= 0.0)[0])
-            raise GeometryError("chord", f"must be > 0 at every station; got {chord[k]!r} at index {k} (y = {y[k]!r})")
+            raise GeometryError(
+                "chord", f"must be > 0 at every station; got {chord[k]:.12g} at index {k} (y = {y[k]:.12g})"
+            )
         for name, a in arrays.items():
             a.flags.writeable = False
             object.__setattr__(self, name, a)
@@ -215,24 +219,31 @@ class Planform:
         ct = _positive(tip_chord, "tip_chord", "a length")
         s = _positive(semispan, "semispan", "a length")
         x0 = _finite(x_le_root, "x_le_root", "a length")
-        given = [k for k, v in (("sweep_le_deg", sweep_le_deg), ("tip_le_x", tip_le_x), ("sweep_deg_at", sweep_deg_at)) if v is not None]
+        options = {"sweep_le_deg": sweep_le_deg, "tip_le_x": tip_le_x, "sweep_deg_at": sweep_deg_at}
+        given = [k for k, v in options.items() if v is not None]
         if len(given) > 1:
-            raise GeometryError(given[1], f"give at most one of sweep_le_deg, tip_le_x, sweep_deg_at; got {given}")
+            raise GeometryError(given[1], f"give at most one of {', '.join(options)}; got {given}")
         if tip_le_x is not None:
             x1 = _finite(tip_le_x, "tip_le_x", "a length")
         elif sweep_deg_at is not None:
             try:
                 f, deg = (float(v) for v in sweep_deg_at)
             except (TypeError, ValueError):
-                raise GeometryError("sweep_deg_at", f"must be a pair (chord fraction, sweep deg); got {sweep_deg_at!r}") from None
-            x1 = x0 + s * math.tan(math.radians(_sweep(deg, "sweep_deg_at"))) - _finite(f, "sweep_deg_at", "a chord fraction") * (ct - cr)
+                raise GeometryError(
+                    "sweep_deg_at", f"must be a pair (chord fraction, sweep deg); got {sweep_deg_at!r}"
+                ) from None
+            f = _finite(f, "sweep_deg_at", "a chord fraction")
+            # x_le(s) + f c_t - (x_le(0) + f c_r) = s tan(sweep of the f line)
+            x1 = x0 + s * math.tan(math.radians(_sweep(deg, "sweep_deg_at"))) - f * (ct - cr)
         else:
             deg = 0.0 if sweep_le_deg is None else _sweep(sweep_le_deg, "sweep_le_deg")
             x1 = x0 + s * math.tan(math.radians(deg))
         return cls(y=np.array([0.0, s]), x_le=np.array([x0, x1]), chord=np.array([cr, ct]))
 
     @classmethod
-    def from_aspect_ratio(cls, aspect_ratio: float, taper_ratio: float, sweep_le_deg: float, root_chord: float = 1.0) -> "Planform":
+    def from_aspect_ratio(
+        cls, aspect_ratio: float, taper_ratio: float, sweep_le_deg: float, root_chord: float = 1.0
+    ) -> "Planform":
         """Trapezoid from the full-span aspect ratio A = (2 s)^2 / (2 S), the taper ratio lambda and the
         LE sweep: semispan s = A c_r (1 + lambda) / 4, tip chord lambda c_r, root LE at x = 0."""
         ar = _positive(aspect_ratio, "aspect_ratio", "a full-span aspect ratio")

@@ -235,7 +235,8 @@ class TableSection(Section):
     Attributes
     ----------
     xc, z_upper, z_lower : ndarray[n]
-        The table, as given (over chord), read-only.
+        The table as given (over chord), read-only, before ``thickness_scale`` (for
+        ``naca65a(4.8)`` these are the 65A004 ordinates, scaled on evaluation by 1.2).
     """
 
     def __init__(self, xc: np.ndarray, z_upper: np.ndarray, z_lower: np.ndarray, name: str = "table"):
@@ -261,7 +262,7 @@ def _table_array(values, field: str) -> np.ndarray:
         raise GeometryError(field, f"must be a 1-D sequence of finite numbers; got shape {a.shape}")
     bad = np.flatnonzero(~np.isfinite(a))
     if bad.size:
-        raise GeometryError(field, f"must be finite; got {a[bad[0]]!r} at index {bad[0]}")
+        raise GeometryError(field, f"must be finite; got {a[bad[0]]:.12g} at index {bad[0]}")
     return a
 
 
@@ -289,15 +290,17 @@ def table_section(xc, z_upper, z_lower, name: str = "table") -> TableSection:
         if a.shape != xc.shape:
             raise GeometryError(f, f"must have one value per x station ({xc.size}); got {a.size}")
     if abs(xc[0]) > 1e-9 or abs(xc[-1] - 1.0) > 1e-9:
-        raise GeometryError("x", f"must run from 0 to 1 (chord fractions); got {xc[0]!r} .. {xc[-1]!r}")
+        raise GeometryError("x", f"must run from 0 to 1 (chord fractions); got {xc[0]:.12g} .. {xc[-1]:.12g}")
     xc[0], xc[-1] = 0.0, 1.0
     steps = np.diff(xc)
     if np.any(steps <= 0.0):
         k = int(np.flatnonzero(steps <= 0.0)[0])
-        raise GeometryError("x", f"must be strictly increasing; x[{k}] = {xc[k]!r} >= x[{k + 1}] = {xc[k + 1]!r}")
+        raise GeometryError(
+            "x", f"must be strictly increasing; x[{k}] = {xc[k]:.12g} >= x[{k + 1}] = {xc[k + 1]:.12g}"
+        )
     if np.any(zu < zl):
         k = int(np.flatnonzero(zu < zl)[0])
-        raise GeometryError("z_upper", f"must be >= z_lower at every station; not at x = {xc[k]!r}")
+        raise GeometryError("z_upper", f"must be >= z_lower at every station; not at x = {xc[k]:.12g}")
     for a in (xc, zu, zl):
         a.flags.writeable = False
     return TableSection(xc, zu, zl, name=name)
@@ -397,7 +400,9 @@ def biconvex(thickness: float) -> BiconvexSection:
     not a percentage: 5 % is 0.05)."""
     t = _finite_float(thickness, "thickness", "a thickness ratio t/c with 0 < t < 1")
     if not 0.0 < t < 1.0:
-        raise GeometryError("thickness", f"must be a thickness ratio t/c with 0 < t < 1 (5 % is 0.05); got {thickness!r}")
+        raise GeometryError(
+            "thickness", f"must be a thickness ratio t/c with 0 < t < 1 (5 % is 0.05); got {thickness!r}"
+        )
     return BiconvexSection(t)
 
 
@@ -483,7 +488,9 @@ def _parse_table(spec, base_dir):
         return None
     extra = set(spec) - {"table", "name"}
     if extra:
-        raise GeometryError("section", f"a table section takes the keys 'table' and optional 'name'; got extra {sorted(extra)}")
+        raise GeometryError(
+            "section", f"a table section takes the keys 'table' and optional 'name'; got extra {sorted(extra)}"
+        )
     table, name = spec["table"], spec.get("name")
     if isinstance(table, (str, Path)):
         path = Path(table)
@@ -494,20 +501,34 @@ def _parse_table(spec, base_dir):
     if isinstance(table, dict):
         keys = set(table)
         if keys != {"x", "z_upper", "z_lower"}:
-            raise GeometryError("section.table", f"an inline table needs exactly the keys x, z_upper, z_lower; got {sorted(keys)}")
+            raise GeometryError(
+                "section.table", f"an inline table needs exactly the keys x, z_upper, z_lower; got {sorted(keys)}"
+            )
         return {"xc": table["x"], "z_upper": table["z_upper"], "z_lower": table["z_lower"], "name": name or "table"}
-    raise GeometryError("section.table", f"must be a CSV file name or a mapping with x, z_upper, z_lower; got {table!r}")
+    raise GeometryError(
+        "section.table", f"must be a CSV file name or a mapping with x, z_upper, z_lower; got {table!r}"
+    )
 
 
 SPEC_FORMS: tuple[SpecForm, ...] = (
-    SpecForm("naca4", "'NACA dddd' (4-digit, e.g. 'NACA 0012', 'NACA 2412')", ("NACA 0012", "NACA 2412", "naca0012"), _parse_naca4),
+    SpecForm(
+        "naca4",
+        "'NACA dddd' (4-digit, e.g. 'NACA 0012', 'NACA 2412')",
+        ("NACA 0012", "NACA 2412", "naca0012"),
+        _parse_naca4,
+    ),
     SpecForm(
         "naca65a",
         "'NACA 65A0tt[.t]' (symmetric 65A series, e.g. 'NACA 65A004', 'NACA 65A004.8')",
         ("NACA 65A004", "NACA 65A004.8", "NACA 65A010"),
         _parse_naca65a,
     ),
-    SpecForm("biconvex", "'biconvex P%' or 'biconvex t' (e.g. 'biconvex 5%', 'biconvex 0.05')", ("biconvex 5%", "biconvex 0.05", "Biconvex 5.65 %"), _parse_biconvex),
+    SpecForm(
+        "biconvex",
+        "'biconvex P%' or 'biconvex t' (e.g. 'biconvex 5%', 'biconvex 0.05')",
+        ("biconvex 5%", "biconvex 0.05", "Biconvex 5.65 %"),
+        _parse_biconvex,
+    ),
     SpecForm("flat_plate", "'flat plate'", ("flat plate", "flat-plate", "Flat Plate"), _parse_flat_plate),
     SpecForm(
         "table",
