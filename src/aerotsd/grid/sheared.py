@@ -1,0 +1,199 @@
+"""Sheared (swept, tapered) TSD grid of one block, in block coordinates nondimensional by c_r.
+
+Mapping (naming grammar in `README.md`)::
+
+    x = a(y) + b(y) xi,   eta = y,   zeta = z
+    a = x_le(y), b = c(y) on the surface; smooth exponential blend beyond the tip
+    J = xi_x = 1 / b(y),  xi_y = -(a'(y) + xi b'(y)) / b(y)
+
+Faces are primary: the leading edge (xi = 0), trailing edge (xi = 1), tip (y = s), root
+(y = 0) and mean plane (z = 0) are faces, so every surface boundary lies midway between nodes.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .stretching import GridError, clustered_unit, faces_with_extensions, geometric_extension, nodes_of
+
+# Surface kinds on the mean-plane cut (z = 0), one per (i, j) column.
+OPEN, WING, WAKE = 0, 1, 2
+
+
+@dataclass(frozen=True)
+class GridSpec:
+    """Grid parameters. Distances in root chords except where stated.
+
+    x distances are in local chords (xi units) because the grid is sheared.
+    """
+
+    n_chord: int = 40
+    cluster_le: float = 0.5
+    cluster_te: float = 0.3
+    x_upstream: float = 10.0
+    x_downstream: float = 15.0
+    stretch_x: float = 1.15
+    n_span: int = 16
+    cluster_tip: float = 0.3
+    y_outboard: float = 1.5          # beyond the tip, in semispans
+    stretch_y: float = 1.15
+    dz0: float = 0.02                # first cell height each side of the mean plane
+    z_far: float = 10.0
+    stretch_z: float = 1.15
+    quasi_2d: bool = False           # spanwise-uniform: surface over the whole span, no tip
+    tip_blend: float | None = None   # blend length beyond the tip (root chords); None: tip chord
+
+    def check(self) -> None:
+        """Raise GridError naming the field for a grid too small for the stencil."""
+        if self.n_chord < 4:
+            raise GridError("n_chord", f"needs >= 4 chordwise cells for the 4-point stencil, got {self.n_chord}")
+        if self.n_span < 1:
+            raise GridError("n_span", f"needs >= 1 spanwise cell, got {self.n_span}")
+        for name in ("x_upstream", "x_downstream", "z_far", "dz0"):
+            if getattr(self, name) <= 0:
+                raise GridError(name, f"must be > 0, got {getattr(self, name)}")
+        if not self.quasi_2d and self.y_outboard <= 0:
+            raise GridError("y_outboard", f"must be > 0 for a finite wing, got {self.y_outboard}")
+        for name in ("stretch_x", "stretch_y", "stretch_z"):
+            r = getattr(self, name)
+            if not 1.0 <= r <= 1.5:
+                raise GridError(name, f"must lie in [1, 1.5] (larger ratios reflect waves), got {r}")
+        if self.dz0 * 2 >= self.z_far:
+            raise GridError("dz0", "first cell height must be well below z_far")
+
+
+@dataclass
+class ShearedGrid:
+    """Faces, nodes, widths and metrics of one sheared block (nondimensional).
+
+    Shapes: ni, nj, nk nodes. Padded node arrays (`*_p`) carry one ghost node each side, the
+    mirror of the boundary node about the boundary face.
+    """
+
+    xi_f: np.ndarray   # [ni+1] xi faces
+    y_f: np.ndarray    # [nj+1] span faces
+    z_f: np.ndarray    # [nk+1] normal faces
+    a_f: np.ndarray    # [nj+1] x_le at span faces
+    b_f: np.ndarray    # [nj+1] chord at span faces
+    da_f: np.ndarray   # [nj+1] a'(y) at span faces
+    db_f: np.ndarray   # [nj+1] b'(y) at span faces
+    a_n: np.ndarray    # [nj] x_le at nodes
+    b_n: np.ndarray    # [nj] chord at nodes
+    semispan: float
+    i_le: int          # first node on the surface (xi_f[i_le] = 0)
+    i_te: int          # last node on the surface (xi_f[i_te + 1] = 1)
+    j_tip: int         # number of span nodes on the surface
+    kc: int            # index of the mean-plane face (nodes kc-1 below, kc above)
+    surf: np.ndarray = field(repr=False)  # [ni, nj] int8: OPEN, WING or WAKE
+
+    # derived in __post_init__
+    def __post_init__(self):
+        self.xi = nodes_of(self.xi_f)
+        self.y = nodes_of(self.y_f)
+        self.z = nodes_of(self.z_f)
+        self.ni, self.nj, self.nk = self.xi.size, self.y.size, self.z.size
+        self.dxi = np.diff(self.xi_f)
+        self.dy = np.diff(self.y_f)
+        self.dz = np.diff(self.z_f)
+        self.xi_p = _pad(self.xi, self.xi_f)
+        self.y_p = _pad(self.y, self.y_f)
+        self.z_p = _pad(self.z, self.z_f)
+        # metric derivatives at nodes from face values: discrete GCL d(xi_y/J)/dxi + d(1/J)/deta = 0
+        self.da_n = np.diff(self.a_f) / self.dy
+        self.db_n = np.diff(self.b_f) / self.dy
+        self.J_n = 1.0 / self.b_n
+        self.J_f = 1.0 / self.b_f
+        # xi_y at x-faces [ni+1, nj], at nodes [ni, nj], at y-faces [ni, nj+1]
+        self.xiy_x = -(self.da_n[None, :] + self.xi_f[:, None] * self.db_n[None, :]) / self.b_n[None, :]
+        self.xiy_n = -(self.da_n[None, :] + self.xi[:, None] * self.db_n[None, :]) / self.b_n[None, :]
+        self.xiy_y = -(self.da_f[None, :] + self.xi[:, None] * self.db_f[None, :]) / self.b_f[None, :]
+
+    @property
+    def shape(self) -> tuple[int, int, int]:
+        return (self.ni, self.nj, self.nk)
+
+    @property
+    def n_nodes(self) -> int:
+        return self.ni * self.nj * self.nk
+
+    def x_nodes(self) -> np.ndarray:
+        """Physical x of the nodes [ni, nj] (the same for every k)."""
+        return self.a_n[None, :] + self.b_n[None, :] * self.xi[:, None]
+
+    def x_faces(self) -> np.ndarray:
+        """Physical x of the xi faces [ni+1, nj]."""
+        return self.a_n[None, :] + self.b_n[None, :] * self.xi_f[:, None]
+
+
+def _pad(nodes: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """Nodes with a ghost each side, mirrored about the boundary faces."""
+    return np.concatenate(([2 * faces[0] - nodes[0]], nodes, [2 * faces[-1] - nodes[-1]]))
+
+
+def _blend(y, s, f_s, df_s, L):
+    """Exponential blend beyond the tip: value and slope continuous at y = s, constant far out."""
+    t = np.maximum(y - s, 0.0)
+    e = np.exp(-t / L)
+    return f_s + df_s * L * (1.0 - e), df_s * e
+
+
+def build_sheared_grid(spec: GridSpec, x_le, chord, dx_le, dchord, semispan: float) -> ShearedGrid:
+    """Build a sheared grid around one lifting surface (root at y = 0, symmetry there).
+
+    ``x_le, chord, dx_le, dchord`` are vectorised callables of y on [0, semispan], all in root
+    chords. Beyond the tip, x_le and chord are blended exponentially to constants (the
+    "modified" shearing, smooth at the tip; see notes §2.3) with blend length
+    ``spec.tip_blend`` (default: the tip chord), limited so the chord stays above half the tip chord.
+    """
+    spec.check()
+    if semispan <= 0:
+        raise GridError("semispan", f"must be > 0, got {semispan}")
+    # xi faces: clustered on the chord, geometric up- and downstream
+    core = clustered_unit(spec.n_chord, spec.cluster_le, spec.cluster_te)
+    xi_f = faces_with_extensions(core, spec.x_upstream, spec.x_downstream, spec.stretch_x)
+    # span faces
+    ycore = semispan * clustered_unit(spec.n_span, 0.0, spec.cluster_tip)
+    if spec.quasi_2d:
+        y_f = ycore
+    else:
+        y_f = faces_with_extensions(ycore, 0.0, spec.y_outboard * semispan, spec.stretch_y)
+    # normal faces: symmetric about z = 0
+    wz = geometric_extension(spec.dz0, spec.z_far, spec.stretch_z)
+    zup = np.concatenate(([0.0], np.cumsum(wz)))
+    z_f = np.concatenate((-zup[::-1], zup[1:]))
+    kc = wz.size
+
+    s = semispan
+    c_tip, dc_tip = float(chord(np.array([s]))[0]), float(dchord(np.array([s]))[0])
+    a_tip, da_tip = float(x_le(np.array([s]))[0]), float(dx_le(np.array([s]))[0])
+    L = spec.tip_blend if spec.tip_blend is not None else c_tip
+    if dc_tip < 0:
+        L = min(L, 0.5 * c_tip / -dc_tip)
+
+    def ab(y):
+        y = np.asarray(y, dtype=float)
+        inside = y <= s
+        yc = np.clip(y, 0.0, s)
+        a, da = np.asarray(x_le(yc), float), np.asarray(dx_le(yc), float)
+        b, db = np.asarray(chord(yc), float), np.asarray(dchord(yc), float)
+        ao, dao = _blend(y, s, a_tip, da_tip, L)
+        bo, dbo = _blend(y, s, c_tip, dc_tip, L)
+        return (np.where(inside, a, ao), np.where(inside, b, bo),
+                np.where(inside, da, dao), np.where(inside, db, dbo))
+
+    a_f, b_f, da_f, db_f = ab(y_f)
+    a_n, b_n, _, _ = ab(nodes_of(y_f))
+    if np.any(b_f <= 0) or np.any(b_n <= 0):
+        raise GridError("planform", "local chord of the sheared mapping is not positive")
+    ni, nj = xi_f.size - 1, y_f.size - 1
+    i_le = int(np.searchsorted(xi_f, 0.0))
+    i_te = int(np.searchsorted(xi_f, 1.0)) - 1
+    j_tip = spec.n_span
+    surf = np.zeros((ni, nj), dtype=np.int8)
+    surf[i_le : i_te + 1, :j_tip] = WING
+    surf[i_te + 1 :, :j_tip] = WAKE
+    return ShearedGrid(xi_f=xi_f, y_f=y_f, z_f=z_f, a_f=a_f, b_f=b_f, da_f=da_f, db_f=db_f,
+                       a_n=a_n, b_n=b_n, semispan=s, i_le=i_le, i_te=i_te, j_tip=j_tip, kc=kc,
+                       surf=surf)

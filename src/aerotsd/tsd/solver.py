@@ -1,0 +1,227 @@
+"""Block solver: Batina's time-accurate approximate factorisation with internal Newton iterations.
+
+Per internal iteration m (notes §3.2)::
+
+    update wake jump Gamma (Kutta + convection), fill ghost layers
+    R(phi^(m))                       residual with time terms
+    L_xi L_eta L_zeta dphi = s R     s = J dt^2 / (A c_tt0)
+    phi^(m+1) = phi^(m) + dphi
+
+Steady solutions use the same AF step with the time terms of the residual switched off
+(phi^n = phi^(m) every iteration) and a cycled pseudo time step, as ADI relaxation.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..grid.sheared import ShearedGrid
+from . import kernels as K
+from .coefficients import TIME_SCHEMES, TSDCoefficients, TimeScheme
+
+FACES = ("xmin", "xmax", "ymin", "ymax", "zmin", "zmax")
+KINDS = {"farfield": K.FARFIELD, "symmetry": K.SYMMETRY, "antisymmetry": K.ANTISYMMETRY,
+         "interface": K.INTERFACE}
+
+
+class SolverDivergence(RuntimeError):
+    """The iteration produced NaN or a growing residual; carries where it happened."""
+
+    def __init__(self, block: str, step: int, iteration: int, index: tuple, residual: float, hint: str):
+        self.block, self.step, self.iteration, self.index, self.residual = block, step, iteration, index, residual
+        super().__init__(
+            f"solution diverged in block '{block}' at time step {step}, internal iteration {iteration}, "
+            f"grid index (i, j, k) = {index}, residual {residual:.3e}. Hint: {hint}")
+
+
+@dataclass
+class IterationInfo:
+    rms: float          # RMS residual before the update
+    max: float          # max |R| before the update
+    argmax: tuple       # (i, j, k) of max |R|
+    dphi: float         # max |dphi| of the update
+
+
+class BlockSolver:
+    """State and AF iteration of one block (block coordinates, nondimensional by c_r)."""
+
+    def __init__(self, grid: ShearedGrid, coeffs: TSDCoefficients, faces: dict[str, str] | None = None,
+                 name: str = "block"):
+        self.grid, self.c, self.name = grid, coeffs, name
+        faces = dict(faces or {})
+        unknown = set(faces) - set(FACES)
+        if unknown:
+            raise ValueError(f"block.faces: unknown face(s) {sorted(unknown)}; allowed {list(FACES)}")
+        default = {"xmin": "farfield", "xmax": "farfield", "ymin": "symmetry", "ymax": "farfield",
+                   "zmin": "farfield", "zmax": "farfield"}
+        default.update(faces)
+        for f, kind in default.items():
+            if kind not in KINDS:
+                raise ValueError(f"block.faces.{f}: unknown kind '{kind}'; allowed {list(KINDS)}")
+        self.faces = default
+        self.kind = np.array([KINDS[default[f]] for f in FACES], dtype=np.int64)
+        ni, nj, nk = grid.shape
+        self.shape = (ni, nj, nk)
+        pshape = (ni + 2, nj + 2, nk + 2)
+        self.phi_p = np.zeros(pshape)
+        self.hist = [np.zeros(pshape) for _ in range(3)]      # phi^n, phi^{n-1}, phi^{n-2}
+        self.phit_p = np.zeros(pshape)
+        self.phitt_p = np.zeros(pshape)
+        self.Fx = np.zeros((ni + 1, nj, nk))
+        self.Px = np.zeros((ni + 1, nj, nk))
+        self.Mx = np.zeros((ni + 1, nj, nk))
+        self.sx0 = np.zeros((nj, nk))
+        self.sx1 = np.zeros((nj, nk))
+        self.Fy = np.zeros((ni, nj + 1, nk))
+        self.Qy = np.zeros((ni, nj + 1, nk))
+        self.sy0 = np.zeros((ni, nk))
+        self.sy1 = np.zeros((ni, nk))
+        self.R = np.zeros((ni, nj, nk))
+        self.work = np.zeros((ni, nj, nk))
+        self.gam = np.zeros((ni, nj))
+        self.gkap = np.zeros((ni, nj))
+        self.gam_hist = [np.zeros((ni, nj)) for _ in range(3)]
+        self.wup = np.zeros((ni, nj))
+        self.wlo = np.zeros((ni, nj))
+        self.phi_up = np.zeros((ni, nj))
+        self.phi_lo = np.zeros((ni, nj))
+        self.xphys = grid.x_nodes()
+        # ghost planes of interface faces, filled from outside (multiblock exchange)
+        self.ghost = {f: None for f in FACES if default[f] == "interface"}
+        self.step_count = 0
+        self.bt_scale = 1.0
+
+    # ---- state access ---------------------------------------------------------------------
+    @property
+    def phi(self) -> np.ndarray:
+        """Interior view phi[ni, nj, nk]."""
+        return self.phi_p[1:-1, 1:-1, 1:-1]
+
+    def set_surface_bc(self, wup: np.ndarray, wlo: np.ndarray) -> None:
+        """Prescribed phi_z = f_x + f_t on the upper/lower side of the mean plane [ni, nj]."""
+        self.wup[...] = wup
+        self.wlo[...] = wlo
+
+    def set_ghost(self, face: str, values: np.ndarray) -> None:
+        """Fill the ghost plane of an interface face (shape of that face's node plane)."""
+        if face not in self.ghost:
+            raise ValueError(f"block '{self.name}': face {face} is not an interface face")
+        self.ghost[face] = np.asarray(values, dtype=float)
+
+    # ---- ghost layers ---------------------------------------------------------------------
+    def fill_ghosts(self) -> None:
+        """Ghost layers from each face kind: mirror, antimirror, interface plane or extrapolation."""
+        p = self.phi_p
+        sup = self.c.mach >= 1.0
+        for axis, (lo, hi) in enumerate(((0, 1), (2, 3), (4, 5))):
+            for face_id, g, b, b2 in ((lo, 0, 1, 2), (hi, -1, -2, -3)):
+                kind = self.kind[face_id]
+                sl = [slice(None)] * 3
+                sb, sb2 = list(sl), list(sl)
+                sl[axis], sb[axis], sb2[axis] = g, b, b2
+                sl, sb, sb2 = tuple(sl), tuple(sb), tuple(sb2)
+                if kind == K.SYMMETRY:
+                    p[sl] = p[sb]
+                elif kind == K.ANTISYMMETRY or (kind == K.FARFIELD and sup and face_id == 0):
+                    p[sl] = -p[sb]
+                elif kind == K.INTERFACE:
+                    gh = self.ghost[FACES[face_id]]
+                    if gh is None:
+                        raise RuntimeError(f"block '{self.name}': interface face {FACES[face_id]} has no ghost plane yet")
+                    inner = [slice(1, -1)] * 3
+                    inner[axis] = g
+                    p[tuple(inner)] = gh
+                    # edges of the ghost plane: extrapolated from it
+                else:
+                    p[sl] = 2.0 * p[sb] - p[sb2]
+
+    # ---- one internal iteration -----------------------------------------------------------
+    def begin_step(self) -> None:
+        """Shift the time levels: phi^{n-2} <- phi^{n-1} <- phi^n <- current."""
+        h = self.hist
+        h[2][...] = h[1]
+        h[1][...] = h[0]
+        h[0][...] = self.phi_p
+        g = self.gam_hist
+        g[2][...] = g[1]
+        g[1][...] = g[0]
+        g[0][...] = self.gam
+        self.step_count += 1
+
+    def reset_history(self) -> None:
+        """Every time level equal to the current state (start of an unsteady run)."""
+        for h in self.hist:
+            h[...] = self.phi_p
+        for g in self.gam_hist:
+            g[...] = self.gam
+
+    def update_wake(self, dt: float, scheme: TimeScheme, steady: bool) -> None:
+        g = self.grid
+        K.surface_values(self.phi_p, g.z_p, g.kc, self.phi_up, self.phi_lo)
+        jump = self.phi_up - self.phi_lo
+        h = self.gam_hist
+        K.convect_wake(self.gam, jump, g.surf, self.xphys, h[0], h[1], h[2], scheme.ct, dt, steady, self.gkap)
+
+    def compute_residual(self, dt: float, scheme: TimeScheme, steady: bool) -> np.ndarray:
+        g, c = self.grid, self.c
+        self.update_wake(dt, scheme, steady)
+        self.fill_ghosts()
+        if steady:
+            self.phit_p[...] = 0.0
+            self.phitt_p[...] = 0.0
+        else:
+            h = self.hist
+            K.time_derivatives(self.phi_p, h[0], h[1], h[2], scheme.ct, scheme.ctt, dt,
+                               self.phit_p, self.phitt_p)
+        ct0_dt = scheme.ct[0] / dt
+        kd = self.kind
+        K.x_fluxes(self.phi_p, self.phit_p, g.xi_p, g.y_p, g.J_n, g.xiy_x, c.E, c.F, c.G, c.H, c.B,
+                   c.mach, kd[0], kd[1], ct0_dt, self.Fx, self.Px, self.Mx, self.sx0, self.sx1)
+        K.y_fluxes(self.phi_p, self.phit_p, g.xi_p, g.y_p, g.J_f, g.xiy_y, c.H, c.mach, kd[2], kd[3],
+                   ct0_dt, self.Fy, self.Qy, self.sy0, self.sy1)
+        K.residual(self.phi_p, self.phit_p, self.phitt_p, self.Fx, self.Fy, g.xi_p, g.z_p, g.dxi, g.dy,
+                   g.dz, g.J_n, c.A, c.mach, kd[4], kd[5], g.kc, g.surf, self.gam, self.wup, self.wlo,
+                   self.R)
+        return self.R
+
+    def solve_factored(self, dt: float, scheme: TimeScheme) -> np.ndarray:
+        """dphi from L_xi L_eta L_zeta dphi = s R (R must be current); returns the work array."""
+        g, c = self.grid, self.c
+        sfac = dt * dt / (c.A * scheme.ctt[0])
+        Bt = c.B * scheme.ct[0] / dt * self.bt_scale
+        ct0_dt = scheme.ct[0] / dt
+        w = self.work
+        w[...] = self.R
+        K.xi_sweep(w, self.Px, self.Mx, self.sx0, self.sx1, g.dxi, g.J_n, sfac, Bt)
+        K.eta_sweep(w, self.Qy, self.sy0, self.sy1, g.dy, g.J_n, sfac)
+        K.zeta_sweep(w, g.z_p, g.dz, g.J_n, sfac, g.kc, g.surf, self.gkap, c.mach, self.kind[4], self.kind[5], ct0_dt)
+        return w
+
+    def iterate(self, dt: float, scheme: TimeScheme, steady: bool = False) -> IterationInfo:
+        """One AF internal iteration; raises SolverDivergence on NaN."""
+        R = self.compute_residual(dt, scheme, steady)
+        rms = float(np.sqrt(np.mean(R * R)))
+        if not np.isfinite(rms):
+            bad = np.argwhere(~np.isfinite(R))
+            idx = tuple(int(v) for v in bad[0]) if bad.size else (-1, -1, -1)
+            raise SolverDivergence(self.name, self.step_count, -1, idx, rms,
+                                   "reduce the time step or the pseudo-time step range")
+        am = int(np.argmax(np.abs(R)))
+        idx = tuple(int(v) for v in np.unravel_index(am, R.shape))
+        rmax = float(abs(R.flat[am]))
+        dphi = self.solve_factored(dt, scheme)
+        dmax = float(np.max(np.abs(dphi)))
+        if not np.isfinite(dmax):
+            raise SolverDivergence(self.name, self.step_count, -1, idx, rmax,
+                                   "reduce the time step (the factored operator is singular or unstable)")
+        K.add_update(self.phi_p, dphi)
+        return IterationInfo(rms=rms, max=rmax, argmax=idx, dphi=dmax)
+
+
+def scheme(order: int) -> TimeScheme:
+    try:
+        return TIME_SCHEMES[order]
+    except KeyError:
+        raise ValueError(f"run.time_order: must be one of {sorted(TIME_SCHEMES)}, got {order}") from None
