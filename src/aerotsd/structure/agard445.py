@@ -159,7 +159,7 @@ def _large_card(name: str, fields: list) -> list[str]:
     return lines
 
 
-def write_agard445_deck(path, n_chord: int = 10, n_span: int = 14, *, n_modes: int = 6,
+def write_agard445_deck(path, n_chord: int = 30, n_span: int = 42, *, n_modes: int = 6,
                         material: str = "orthotropic", material_axis: str = "theta",
                         thickness: str = "mean", chord_spacing: str = "uniform",
                         transverse_shear_modulus: float | None = None) -> Path:
