@@ -45,10 +45,17 @@ def test_cantilever_strip_matches_beam_theory(tmp_path):
     assert bending[0] == pytest.approx(f_beam[0], rel=5e-3)
     assert bending[1] == pytest.approx(f_beam[1], rel=5e-3)
     assert np.allclose(m.generalized_masses, 1.0)            # MYSTRAN's default mass normalisation
-    # deflection grows from the clamped root (zero) to the tip, positive +z sign convention is MYSTRAN's
+    # the clamped root does not move, the tip does
     tip = np.argmax(m.node_xyz[:, 0])
     root = np.argmin(m.node_xyz[:, 0])
     assert np.all(m.mode_shapes[0, root] == 0.0) and abs(m.mode_shapes[0, tip, 2]) > 0
+    # sign convention (structure/README.md): rotations right-handed, so for bending along x,
+    # R2 = -dT3/dx; central differences on 40 elements agree to ~1e-3 relative, tolerance 1 %
+    edge = m.node_xyz[:, 1] < 1e-9
+    order = np.argsort(m.node_xyz[edge, 0])
+    xs, t3, r2 = m.node_xyz[edge, 0][order], m.mode_shapes[0, edge, 2][order], m.mode_shapes[0, edge, 4][order]
+    slope = (t3[2:] - t3[:-2]) / (xs[2:] - xs[:-2])
+    assert np.allclose(r2[1:-1], -slope, rtol=1e-2, atol=1e-2 * np.max(np.abs(r2)))
     # mass normalisation against the plate mass: MYSTRAN lumps a quarter of each element's mass on
     # its corners (no rotary inertia), so sum_i m_i |phi_i|^2 = 1 to the F06's 7 digits (1e-5)
     me = RHO * TH * B * L / 40
