@@ -45,8 +45,8 @@ def brute_force_delaunay(x, y):
     for i, j, k in combinations(range(n), 3):
         a, b, c = pts[i], pts[j], pts[k]
         area = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
-        if area == 0:
-            continue
+        if abs(area) <= 1e-10 * np.linalg.norm(b - a) * np.linalg.norm(c - a):
+            continue  # collinear to rounding: no triangle
         if area < 0:
             b, c = c, b
         on = [i, j, k]
