@@ -192,4 +192,66 @@ def test_op2_without_pynastran_says_how_to_install(tmp_path):
     p = tmp_path / "x.op2"
     p.write_bytes(b"\0" * 16)
     with pytest.raises(OptionalDependencyError, match=r"pip install aerotsd\[nastran\]"):
-        read_op2_modes(p)
+        read_op2_modes(p, engine="pynastran")
+
+
+def _op2_file(path, tables):
+    """Write a minimal little-endian OP2 with the record layout described in aerotsd.structure.op2."""
+    import struct
+
+    out = bytearray()
+
+    def rec(b):
+        out.extend(struct.pack("<i", len(b)) + b + struct.pack("<i", len(b)))
+
+    def mark(i):
+        rec(struct.pack("<i", i))
+
+    mark(3), rec(struct.pack("<3i", 12, 14, 26)), mark(7), rec(b"NASTRAN FORT TAPE ID CODE - ")
+    mark(2), rec(b"XXXXXXXX"), mark(-1), mark(0)
+    for name, segments in tables:
+        mark(2), rec(f"{name:<8s}".encode()), mark(-1), mark(7), rec(struct.pack("<7i", 102, 0, 0, 0, 512, 0, 0))
+        mark(-2), mark(1), mark(0), mark(7), rec(struct.pack("<7i", 0, 1, 12, 14, 26, 0, 1))
+        k = -3
+        for ident, data in segments:
+            for r in (ident, data):
+                mark(len(r) // 4), rec(r), mark(k), mark(1), mark(0)
+                k -= 1
+        mark(0)
+    mark(0)
+    path.write_bytes(bytes(out))
+    return path
+
+
+def _ident(approach, table_code, mode, eigenvalue, nwide):
+    w = np.zeros(146, dtype="<i4")
+    w[0], w[1], w[3], w[4], w[8], w[9] = 10 * approach + 1, table_code, 1, mode, 1, nwide
+    w[5] = np.array([eigenvalue], dtype="<f4").view("<i4")[0]
+    return w.tobytes()
+
+
+def test_native_op2_reader_with_lama(tmp_path):
+    # an MSC-style file: LAMA (7 words per mode: mode, order, eigenvalue, rad/s, Hz, M_g, K_g) and
+    # one OUGV1 segment per mode (8 words per grid: 10*id + device, type, T1..R3); float32 data
+    lam = [(2 * np.pi * 3.0) ** 2, (2 * np.pi * 11.0) ** 2]
+    lama = np.zeros(14, dtype="<i4")
+    f = lama.view("<f4")
+    for k, l in enumerate(lam):
+        lama[7 * k], lama[7 * k + 1] = k + 1, k + 1
+        f[7 * k + 2], f[7 * k + 5] = l, 0.25 * (k + 1)
+    segs = []
+    for k, l in enumerate(lam):
+        d = np.zeros((2, 8), dtype="<i4")
+        d[:, 0], d[:, 1] = [10 * 5 + 1, 10 * 9 + 1], 1
+        d.view("<f4")[:, 2:] = (k + 1) * np.arange(12, dtype="<f4").reshape(2, 6)
+        segs.append((_ident(2, 7, k + 1, l, 8), d.tobytes()))
+    p = _op2_file(tmp_path / "m.op2", [("LAMA", [(_ident(2, 7, 0, 0.0, 7), lama.tobytes())]), ("OUGV1", segs)])
+    m = read_op2_modes(p, node_ids=[9, 5], node_xyz=[[1.0, 0, 0], [0, 2.0, 0]])
+    assert m.frequencies_hz == pytest.approx([3.0, 11.0], rel=1e-6)         # float32 eigenvalues
+    assert m.generalized_masses.tolist() == [0.25, 0.5]                        # from LAMA
+    assert m.node_ids.tolist() == [5, 9] and m.node_xyz[0].tolist() == [0, 2.0, 0]
+    assert m.mode_shapes[1, 1, 5] == 22.0
+    # double-precision / other layouts are refused with the table named
+    bad = _op2_file(tmp_path / "b.op2", [("OUGV1", [(_ident(2, 7, 1, 1.0, 14), bytes(56))])])
+    with pytest.raises(NastranResultError, match="OUGV1: .*only real"):
+        read_op2_modes(bad, generalized_masses=1.0, node_ids=[1], node_xyz=[[0, 0, 0]])

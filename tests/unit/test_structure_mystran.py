@@ -14,12 +14,19 @@ needs_mystran = pytest.mark.skipif(not mystran_available(),
 L, B, TH, E, RHO = 1.0, 0.05, 0.005, 70e9, 2700.0   # strip: length, width, thickness (m), Pa, kg/m^3
 
 
-def strip_deck(path, n=40, disp=True, material=True):
-    """Cantilever strip of n x 1 CQUAD4, MAT1 with nu = 0 (so the plate is exactly a beam)."""
+def strip_deck(path, n=40, disp=True, material=True, op2=False):
+    """Cantilever strip of n x 1 CQUAD4, MAT1 with nu = 0 (so the plate is exactly a beam).
+
+    op2=True adds PARAM,POST,-1 (OP2 output); with disp=True the eigenvectors go to the OP2 too.
+    """
     lines = ["SOL 103", "CEND", "TITLE = STRIP", "ECHO = NONE", "METHOD = 1", "SPC = 1"]
     if disp:
-        lines.append("DISP = ALL")
+        lines.append("DISP(PRINT,PLOT) = ALL" if op2 else "DISP = ALL")
+    elif op2:
+        lines.append("DISP(PRINT) = ALL")
     lines += ["BEGIN BULK", "EIGRL,1,,,3"]
+    if op2:
+        lines.append("PARAM,POST,-1")
     if material:
         lines.append(f"MAT1,1,{E:.6E},,0.0,{RHO:.6E}")
     lines.append(f"PSHELL,1,1,{TH:.6E},1")
@@ -93,6 +100,33 @@ def test_n_modes_and_workdir(tmp_path):
         compute_modes(tmp_path / "s.bdf", n_modes=5)
     run = run_mystran(tmp_path / "s.bdf", tmp_path / "w2", timeout=60)
     assert run.returncode == 0 and run.elapsed_s < 30
+
+
+@needs_mystran
+def test_native_op2_reader_matches_f06(tmp_path):
+    # MYSTRAN's OP2 (OUGV1, float32) read by aerotsd's own reader equals the F06 (7 digits):
+    # mode shapes to 1e-5 of their maximum, frequencies to 1e-6 (float32 eigenvalue)
+    from aerotsd.structure import read_f06_modes, read_op2_modes
+
+    run = run_mystran(strip_deck(tmp_path / "s.bdf", n=10, op2=True), tmp_path / "w")
+    a = read_op2_modes(run.workdir / "s.OP2", generalized_masses=1.0, bdf_path=run.deck)
+    b = read_f06_modes(run.f06, bdf_path=run.deck)
+    assert np.array_equal(a.node_ids, b.node_ids)
+    assert np.allclose(a.mode_shapes, b.mode_shapes, rtol=0, atol=1e-5 * np.max(np.abs(b.mode_shapes)))
+    assert np.allclose(a.frequencies_hz, b.frequencies_hz, rtol=1e-6)
+    with pytest.raises(NastranResultError, match="LAMA: no eigenvalue table"):
+        read_op2_modes(run.workdir / "s.OP2", bdf_path=run.deck)
+
+
+@needs_mystran
+def test_op2_without_eigenvector_table_is_named(tmp_path):
+    # PARAM,POST,-1 but DISP(PRINT) only: MYSTRAN writes an OP2 with no OUGV1
+    from aerotsd.structure import read_op2_modes
+
+    run = run_mystran(strip_deck(tmp_path / "p.bdf", n=4, disp=False, op2=True), tmp_path / "w")
+    with pytest.raises(NastranResultError, match=r"OUGV1/BOUGV1: no eigenvector table in p.OP2") as exc:
+        read_op2_modes(run.workdir / "p.OP2", generalized_masses=1.0, bdf_path=run.deck)
+    assert exc.value.field == "OUGV1/BOUGV1"
 
 
 def test_missing_executable_says_how_to_install(monkeypatch, tmp_path):

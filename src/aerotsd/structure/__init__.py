@@ -11,7 +11,7 @@ from .hdf5_io import read_modal_hdf5, write_modal_hdf5
 from .mac import interpolate_on_planform, mac_matrix
 from .modal import COMPONENTS, ModalModel
 from .mystran import compute_modes, find_mystran, mystran_available, run_mystran
-from .nastran import read_op2_modes
+from .op2 import read_op2_modes
 
 __all__ = [
     "ModalModel", "COMPONENTS",

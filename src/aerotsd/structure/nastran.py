@@ -5,7 +5,9 @@ pyNastran is an optional extra (``pip install aerotsd[nastran]``). pyNastran 1.4
 deprecation warnings) but fails to import under numpy >= 2.4 (``np.in1d`` and ``np.chararray``
 were removed from the numpy namespace). When pyNastran is missing or broken, this module raises
 :class:`OptionalDependencyError` saying so; the F06 reader (:mod:`.f06`) needs no extra package
-and is what the MYSTRAN driver uses.
+and is what the MYSTRAN driver uses; :mod:`.op2` reads the eigenvector tables of simple OP2
+files without pyNastran (``aerotsd.structure.read_op2_modes`` uses it by default, and this module
+with ``engine="pynastran"``).
 
 Tables used: eigenvectors (OUGV1 / BOUGV1), eigenvalues with generalized masses (LAMA), grid
 geometry (GEOM1) if the file has it. MYSTRAN's OP2 has OUGV1 only (single precision): pass
