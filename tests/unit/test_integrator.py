@@ -102,10 +102,12 @@ def test_first_order_hold_exact_for_linear_ramp():
 
 def test_rk5_exact_order_for_ramp_is_also_5():
     # With Q linear in time the linear interpolation of Q is exact, so RK5 keeps order 5.
+    # 32..96 steps per period (errors 1e-9..1e-10, above round-off): observed 4.91; from 16 steps
+    # the fit is still pre-asymptotic (4.72), hence this range.
     m, c, k, a, b = 1.0, 0.2, (2 * math.pi) ** 2, 1.0, 2.0
     sys = ModalStateSpace([m], [c], [k])
     errs, dts = [], []
-    for n in (16, 24, 32, 48):
+    for n in (32, 48, 64, 96):
         dt = 1.0 / n
         t = dt * np.arange(5 * n + 1)
         X = integrate(DormandPrince5Integrator(sys), sys.state(), (a + b * t)[:, None], dt)
@@ -128,8 +130,8 @@ def _observed_order(integ_factory, force, n_list, t_end, exact):
 
 
 def test_rk5_observed_order_free_vibration():
-    # Dormand-Prince 5: global error ~ dt^5. Fit over 16..64 steps per period (errors 1e-4..1e-7,
-    # far above round-off); slope 5 +/- 0.3 (the asymptotic range is reached from ~16 steps).
+    # Dormand-Prince 5: global error ~ dt^5. Fit over 16..64 steps per period (errors 4e-5..4e-8,
+    # far above round-off); slope 5 +/- 0.3 (observed 4.93).
     sys = ModalStateSpace.single_mode(F_HZ, 0.02)
     slope, errs = _observed_order(lambda: DormandPrince5Integrator(sys), None, [80, 120, 160, 240, 320], 5.0,
                                   free_response(5.0, F_HZ, 0.02))
@@ -137,8 +139,8 @@ def test_rk5_observed_order_free_vibration():
 
 
 def test_hold_orders_for_smooth_forcing():
-    # Sinusoidal force: FOH is a trapezoid-like hold, order 2; ZOH order 1 (+/- 0.15: asymptotic fit
-    # over 40..320 steps per forcing period). Reference: FOH with 16x finer steps.
+    # Sinusoidal force: FOH is a trapezoid-like hold, order 2; ZOH order 1 (+/- 0.15; observed 2.00
+    # and 1.02 over 80..640 steps in 3 s). Reference: FOH with 16x finer steps.
     sys = ModalStateSpace.single_mode(F_HZ, 0.05)
     wf = 2 * math.pi * 0.7
 
