@@ -4,7 +4,7 @@ Per internal iteration m (notes §3.2)::
 
     update wake jump Gamma (Kutta + convection), fill ghost layers
     R(phi^(m))                       residual with time terms
-    L_xi L_eta L_zeta dphi = s R     s = J dt^2 / (A c_tt0)
+    L_zeta L_xi L_eta dphi = s R     s = J dt^2 / (A c_tt0); zeta solved first
     phi^(m+1) = phi^(m) + dphi
 
 Steady solutions use the same AF step with the time terms of the residual switched off
@@ -186,20 +186,26 @@ class BlockSolver:
                    self.R)
         return self.R
 
-    def solve_factored(self, dt: float, scheme: TimeScheme) -> np.ndarray:
-        """dphi from L_xi L_eta L_zeta dphi = s R (R must be current); returns the work array."""
+    def solve_factored(self, dt: float, scheme: TimeScheme, tau: float | None = None) -> np.ndarray:
+        """dphi from L_zeta L_xi L_eta dphi = s R (R must be current); returns the work array.
+
+        ``tau`` adds a pseudo-time term to the implicit operator only (dual time stepping):
+        1/s = A c_tt0 / (J dt^2) + 1/(J tau). The converged step does not depend on it.
+        """
         g, c = self.grid, self.c
-        sfac = dt * dt / (c.A * scheme.ctt[0])
+        sfac = 1.0 / (c.A * scheme.ctt[0] / (dt * dt) + (0.0 if tau is None else 1.0 / tau))
         Bt = c.B * scheme.ct[0] / dt * self.bt_scale
         ct0_dt = scheme.ct[0] / dt
         w = self.work
         w[...] = self.R
-        K.xi_sweep(w, self.Px, self.Mx, self.sx0, self.sx1, g.dxi, g.J_n, sfac, Bt)
-        K.eta_sweep(w, self.Qy, self.sy0, self.sy1, g.dy, g.J_n, sfac)
+        # zeta first: with the wing/wake cut's abrupt change of z-coupling at the trailing edge,
+        # the order xi-eta-zeta leaves a factorisation error that grows an odd-even TE mode.
         K.zeta_sweep(w, g.z_p, g.dz, g.J_n, sfac, g.kc, g.surf, self.gkap, c.mach, self.kind[4], self.kind[5], ct0_dt)
+        K.xi_sweep(w, self.Px, self.Mx, self.sx0, self.sx1, g.dxi, g.J_n, sfac, Bt)   # scales by s
+        K.eta_sweep(w, self.Qy, self.sy0, self.sy1, g.dy, g.J_n, sfac)
         return w
 
-    def iterate(self, dt: float, scheme: TimeScheme, steady: bool = False) -> IterationInfo:
+    def iterate(self, dt: float, scheme: TimeScheme, steady: bool = False, tau: float | None = None) -> IterationInfo:
         """One AF internal iteration; raises SolverDivergence on NaN."""
         R = self.compute_residual(dt, scheme, steady)
         rms = float(np.sqrt(np.mean(R * R)))
@@ -211,7 +217,7 @@ class BlockSolver:
         am = int(np.argmax(np.abs(R)))
         idx = tuple(int(v) for v in np.unravel_index(am, R.shape))
         rmax = float(abs(R.flat[am]))
-        dphi = self.solve_factored(dt, scheme)
+        dphi = self.solve_factored(dt, scheme, tau)
         dmax = float(np.max(np.abs(dphi)))
         if not np.isfinite(dmax):
             raise SolverDivergence(self.name, self.step_count, -1, idx, rmax,

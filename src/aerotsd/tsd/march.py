@@ -1,0 +1,153 @@
+"""Time marching of one block: steady solutions and prescribed (forced) motions.
+
+Steady: the AF step with the residual's time terms off and a pseudo time step cycled
+geometrically between s_min and s_max (s = J dt^2 / A), the classical ADI parameter sequence.
+Unsteady: time-accurate AF with internal Newton iterations until the residual drops by
+``inner_tol`` (or ``max_inner`` iterations), first- or second-order backward time differencing.
+"""
+
+from __future__ import annotations
+
+import time as _time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .boundary import SurfaceCondition
+from .coefficients import TIME_SCHEMES
+from .loads import HarmonicAccumulator, compute_loads
+from .solver import BlockSolver, SolverDivergence
+
+
+@dataclass
+class SteadyControls:
+    max_iter: int = 3000
+    tol: float = 1e-7              # RMS residual at which the iteration stops
+    s_min: float | None = None     # default: (dz0 / 2)^2, the finest cell
+    s_max: float = 400.0
+    cycle: int = 8
+    growth_limit: float = 1e6      # residual growth over the initial one that counts as divergence
+
+
+@dataclass
+class SteadyHistory:
+    rms: list = field(default_factory=list)
+    max: list = field(default_factory=list)
+    converged: bool = False
+    iterations: int = 0
+    wall_time: float = 0.0
+
+
+def steady_dt_cycle(solver: BlockSolver, c: SteadyControls) -> np.ndarray:
+    g = solver.grid
+    s_min = c.s_min if c.s_min is not None else (0.5 * float(np.min(np.abs(g.dz)))) ** 2
+    s = np.geomspace(s_min, c.s_max, c.cycle)
+    return np.sqrt(s * solver.c.A / np.max(g.J_n))
+
+
+def solve_steady(solver: BlockSolver, bc: SurfaceCondition, controls: SteadyControls | None = None,
+                 history: SteadyHistory | None = None, log=None) -> SteadyHistory:
+    """Converge the steady flow for the surface condition ``bc`` at rest."""
+    c = controls or SteadyControls()
+    h = history if history is not None else SteadyHistory()
+    solver.set_surface_bc(*bc.evaluate())
+    dts = steady_dt_cycle(solver, c)
+    sch = TIME_SCHEMES[1]
+    t0 = _time.perf_counter()
+    r_first = None
+    for it in range(c.max_iter):
+        info = solver.iterate(float(dts[it % c.cycle]), sch, steady=True)
+        h.rms.append(info.rms)
+        h.max.append(info.max)
+        h.iterations = it + 1
+        r_first = info.rms if r_first is None else r_first
+        if r_first > 0 and info.rms > c.growth_limit * r_first:
+            raise SolverDivergence(solver.name, 0, it, info.argmax, info.rms,
+                                   "lower steady.s_max (the largest pseudo time step)")
+        if log and it % 100 == 0:
+            log(f"  iter {it:5d}  rms {info.rms:.3e}  max {info.max:.3e} at {info.argmax}")
+        if info.rms < c.tol:
+            h.converged = True
+            break
+    h.wall_time = _time.perf_counter() - t0
+    return h
+
+
+@dataclass
+class SinusoidalMotion:
+    """q_r(t) = mean_r + amplitude_r sin(omega t), one entry per shape of the surface condition."""
+
+    omega: float
+    amplitude: np.ndarray
+    mean: np.ndarray
+
+    def __call__(self, t: float):
+        s, c = np.sin(self.omega * t), np.cos(self.omega * t)
+        return self.mean + self.amplitude * s, self.amplitude * self.omega * c
+
+
+@dataclass
+class ForcedHistory:
+    t: list = field(default_factory=list)
+    q: list = field(default_factory=list)
+    CL: list = field(default_factory=list)
+    CM: list = field(default_factory=list)
+    inner: list = field(default_factory=list)
+    rms: list = field(default_factory=list)
+    harmonics: dict = field(default_factory=dict)
+    wall_time: float = 0.0
+    steps: int = 0
+
+
+def run_forced(solver: BlockSolver, bc: SurfaceCondition, motion: SinusoidalMotion, *, steps_per_cycle: int,
+               n_cycles: int, n_harmonic_cycles: int = 1, time_order: int = 2, max_inner: int = 10,
+               inner_tol: float = 1e-3, x_ref: float = 0.25, history: ForcedHistory | None = None,
+               log=None) -> ForcedHistory:
+    """March a sinusoidal prescribed motion from the current (steady) state.
+
+    The first harmonics (complex, e^{i omega t} convention) of CL, CM, section cl, cm and the
+    surface Cp over the last ``n_harmonic_cycles`` cycles are divided by the first harmonic of
+    the first shape's coordinate: transfer functions per unit motion (per radian for pitch).
+    """
+    if n_harmonic_cycles > n_cycles:
+        raise ValueError("run.harmonic_cycles: must not exceed run.cycles")
+    h = history if history is not None else ForcedHistory()
+    sch = TIME_SCHEMES[time_order]
+    dt = 2.0 * np.pi / motion.omega / steps_per_cycle
+    nsteps = steps_per_cycle * n_cycles
+    first_harm = nsteps - steps_per_cycle * n_harmonic_cycles
+    acc = HarmonicAccumulator(motion.omega)
+    solver.reset_history()
+    t0 = _time.perf_counter()
+    for n in range(nsteps):
+        t = (n + 1) * dt
+        solver.begin_step()
+        q, qdot = motion(t)
+        solver.set_surface_bc(*bc.evaluate(q, qdot))
+        r0 = None
+        m = 0
+        for m in range(max_inner):
+            info = solver.iterate(dt, sch)
+            if r0 is None:
+                r0 = info.rms
+            elif info.rms <= inner_tol * r0:
+                break
+        loads = compute_loads(solver, dt, sch, x_ref=x_ref)
+        h.t.append(t)
+        h.q.append(np.array(q, dtype=float))
+        h.CL.append(loads.CL)
+        h.CM.append(loads.CM)
+        h.inner.append(m + 1)
+        h.rms.append(info.rms)
+        h.steps = n + 1
+        if n >= first_harm:
+            acc.add(t, q=q, CL=loads.CL, CM=loads.CM, cl=loads.cl, cm=loads.cm,
+                    cp_up=loads.cp_up, cp_lo=loads.cp_lo)
+        if log and n % steps_per_cycle == 0:
+            log(f"  step {n:5d}  t {t:8.3f}  CL {loads.CL:+.5f}  inner {m + 1}")
+    res = acc.result()
+    q1 = res.pop("q")[0]
+    h.harmonics = {k: v / q1 for k, v in res.items()}
+    h.harmonics["q1"] = q1
+    h.wall_time = _time.perf_counter() - t0
+    return h
