@@ -118,6 +118,9 @@ def matrix_pencil(signal, dt: float, *, n_modes: int | None = None, order: int |
     pencil_parameter : L, default N // 3.
     max_order : cap on the automatic order.
 
+    Cost: an SVD of the (N - L) x (L + 1) Hankel matrix, O(N^3); decimate long records first
+    (``signal[::k], k * dt``; some 10-20 samples per period of the fastest mode are plenty).
+
     Returns an :class:`IdentificationResult`; modes with Im(s) > 0 (one per pair), sorted by frequency.
     """
     y = _check_signal(signal, dt, 8)

@@ -187,9 +187,10 @@ class ModalModel:
         k = _as_float_array("generalized_stiffnesses", generalized_stiffnesses, "(n_modes,)")
         if m.shape != k.shape:
             raise ModalDataError("generalized_stiffnesses", f"must have shape {m.shape} like generalized_masses; got {k.shape}")
-        bad = np.flatnonzero(~(k > 0.0))
-        if bad.size:
-            raise ModalDataError("generalized_stiffnesses", f"must be > 0; got {k[bad[0]]:g} for mode {bad[0] + 1}")
+        for name, arr in (("generalized_masses", m), ("generalized_stiffnesses", k)):
+            bad = np.flatnonzero(~(arr > 0.0))
+            if bad.size:
+                raise ModalDataError(name, f"must be > 0; got {arr[bad[0]]:g} for mode {bad[0] + 1}")
         with np.errstate(invalid="ignore", divide="ignore"):
             f = np.sqrt(k / m) / (2.0 * math.pi)
         return cls(frequencies_hz=f, generalized_masses=m, **kw)
