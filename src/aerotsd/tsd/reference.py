@@ -145,7 +145,8 @@ def _x_faces(solver, p, phit, ct0_dt):
     phit_face = w * phit[:-1, 1:-1, 1:-1] + (1.0 - w) * phit[1:, 1:-1, 1:-1]
     if kinds[0] == FARFIELD and sub:
         gm[0] = 0.0              # face 0 carries the nonreflecting flux, no supersonic part
-    gm_in = np.concatenate((np.zeros_like(gm[:1]), gm[:-1]))            # from the face upstream
+    # from the face upstream; none enters face 0 (kernel convention, see x_fluxes)
+    gm_in = np.concatenate((np.zeros_like(gm[:1]), gm[:-1]))
     Fx = F1 - gm + gm_in - c.B * phit_face
     # boundary faces (notes §5.3 as fluxes: E phi_x - B phi_t with phi_x from the condition)
     if kinds[0] == FARFIELD and sub:     # M phi_t - (1-M) phi_x = 0
@@ -308,10 +309,12 @@ def reference_factors(solver, dt, scheme, steady=False, tau=None):
     Each factor is I - s D_d with D_d = (divergence) x (Jacobian of the direction's face
     fluxes at the current state); the zeta factor also carries the implicit wake coupling
     d(R)/d(Gamma) d(Gamma)/d(phi) (Kutta jump of the last wing column carried downstream with
-    gkap). Jacobian simplifications of the fast operator, reproduced here: the face fluxes are
-    linearised with frozen switch weights and frozen (1 + H phi_x); the supersonic EO part
-    leaving boundary face 0 and entering boundary face ni is not differentiated; far-field
-    terms keep only the derivative by their own boundary node (the phi_t part).
+    gkap). Jacobian simplifications of the fast operator, reproduced here: each direction
+    linearises only its own differences (phi_eta in F1^, phi_xi and (1 + H phi_x) in F2^
+    frozen), with frozen switch weights w; ghosts enter through d(ghost)/d(boundary node)
+    only; the supersonic EO part leaving boundary face 0 and entering boundary face ni is not
+    differentiated; far-field terms keep only their phi_t derivative by their own node; the
+    boundary-face B term is not scaled by ``solver.bt_scale`` (interior faces are).
     `steady` only selects gkap (1 in steady flow), as in `BlockSolver.update_wake`; `tau` as
     in `reference_factored_solve`.
     """
@@ -329,7 +332,8 @@ def reference_factors(solver, dt, scheme, steady=False, tau=None):
     _, gkap = reference_wake(solver, dt, scheme, steady)
     Bt = c.B * ct0_dt * solver.bt_scale
     # s = J dt^2 / (A ctt0), with an optional pseudo-time term: 1/s = A ctt0/(J dt^2) + 1/(J tau)
-    s = (g.J_n / (c.A * scheme.ctt[0] / dt**2 + (0.0 if tau is None else 1.0 / tau)))[None, :, None] * np.ones(shape)
+    inv_sfac = c.A * scheme.ctt[0] / dt**2 + (0.0 if tau is None else 1.0 / tau)
+    s = (g.J_n / inv_sfac)[None, :, None] * np.ones(shape)
     S = sp.diags(s.ravel())
     I = sp.identity(N, format="csr")
 
@@ -341,7 +345,8 @@ def reference_factors(solver, dt, scheme, steady=False, tau=None):
     dF_right = interior * (Pf - Bt * (1.0 - w)) + _boundary_only(fsx, 0, 0, sx0)
     dF_left = interior * (-Pf - Bt * w + M_up) + _boundary_only(fsx, 0, ni, sx1)
     dF_left2 = interior * (-M_up)
-    Dx = _divergence(shape, 0, g.dxi) @ _face_jacobian(shape, 0, [(0, dF_right), (-1, dF_left), (-2, dF_left2)])
+    Dx = _divergence(shape, 0, g.dxi) @ _face_jacobian(
+        shape, 0, [(0, dF_right), (-1, dF_left), (-2, dF_left2)])
     Lx = I - S @ Dx
 
     # eta: F2^ linear in phi_eta with a2 = Qy h
@@ -381,9 +386,9 @@ def reference_factors(solver, dt, scheme, steady=False, tau=None):
         up = np.where((g.surf[i - 1] == WING)[:, None], jump_lin[i - 1],
                       np.where((g.surf[i - 1] == WAKE)[:, None], Gam[i - 1], 0.0))
         Gam[i] = np.where((g.surf[i] == WAKE)[:, None], gkap[i][:, None] * up, 0.0)
+    face_kc = np.ravel_multi_index((*np.indices((ni, nj)), np.full((ni, nj), kc)), fsz).ravel()
     dF_dGam = sp.csr_matrix((np.where(g.surf == WAKE, -1.0 / (hz[kc] * g.J_n[None, :]), 0.0).ravel(),
-                             (np.ravel_multi_index((*np.indices((ni, nj)), np.full((ni, nj), kc)), fsz).ravel(),
-                              np.arange(ni * nj))), shape=(int(np.prod(fsz)), ni * nj))
+                             (face_kc, np.arange(ni * nj))), shape=(int(np.prod(fsz)), ni * nj))
     Lz = I - S @ (Dz + Divz @ dF_dGam @ sp.csr_matrix(Gam.reshape(ni * nj, N)))
 
     return s, Lx, Ly, Lz
