@@ -31,6 +31,8 @@ __all__ = ["Triangulation", "Location", "delaunay_triangulation"]
 
 # Relative in-circle tolerance deciding "cocircular" (rounding of O(1e-16) coordinates, with margin).
 INCIRCLE_RTOL = 1e-10
+# Twice the area over the longest edge squared below which a triangle is a collinear sliver.
+SLIVER_RTOL = 1e-12
 # Barycentric tolerance of the inclusive point-in-triangle test (akima.md 2.1(e): SIDE >= 0).
 INSIDE_TOL = 1e-12
 
@@ -89,8 +91,8 @@ def delaunay_triangulation(x: np.ndarray, y: np.ndarray) -> Triangulation:
             f"x/y: point {i} ({x[i]!r}, {y[i]!r}) is too close to another point to be "
             "triangulated; points must be distinct to more than rounding"
         )
-    tri = np.ascontiguousarray(qh.simplices, dtype=np.int64)
-    nbr = np.ascontiguousarray(qh.neighbors, dtype=np.int64)
+    tri, nbr = _remove_border_slivers(x, y, qh.simplices.astype(np.int64),
+                                      qh.neighbors.astype(np.int64))
     area = _signed_area2(x, y, tri)
     neg = area < 0.0
     tri[neg, 1], tri[neg, 2] = tri[neg, 2].copy(), tri[neg, 1].copy()
@@ -113,6 +115,40 @@ def _signed_area2(x, y, tri):
     x1, x2, x3 = x[tri[:, 0]], x[tri[:, 1]], x[tri[:, 2]]
     y1, y2, y3 = y[tri[:, 0]], y[tri[:, 1]], y[tri[:, 2]]
     return (x2 - x1) * (y3 - y1) - (y2 - y1) * (x3 - x1)
+
+
+def _remove_border_slivers(x, y, tri, nbr):
+    """Drop the zero-area triangles Qhull may put on straight stretches of the border.
+
+    Three collinear border points lift to a vertical facet of the paraboloid, which rounding can
+    classify as a lower (Delaunay) facet.  Such slivers are peeled off from the border inwards;
+    a sliver that never reaches the border means a degenerate triangulation and is an error.
+    """
+    area = _signed_area2(x, y, tri)
+    e1 = (x[tri[:, 1]] - x[tri[:, 0]]) ** 2 + (y[tri[:, 1]] - y[tri[:, 0]]) ** 2
+    e2 = (x[tri[:, 2]] - x[tri[:, 0]]) ** 2 + (y[tri[:, 2]] - y[tri[:, 0]]) ** 2
+    sliver = np.abs(area) <= SLIVER_RTOL * np.maximum(e1, e2)
+    if not sliver.any():
+        return np.ascontiguousarray(tri), np.ascontiguousarray(nbr)
+    alive = np.ones(tri.shape[0], dtype=bool)
+    while True:
+        peel = np.nonzero(sliver & alive & np.any(nbr < 0, axis=1))[0]
+        if peel.size == 0:
+            break
+        for t in peel:
+            alive[t] = False
+            for nb in nbr[t][nbr[t] >= 0]:
+                nbr[nb][nbr[nb] == t] = -1
+            nbr[t] = -1
+    if np.any(sliver & alive):
+        raise InterpolationInputError(
+            "x/y: degenerate (zero-area) triangles inside the triangulation; "
+            "points nearly coincident or collinear to rounding?")
+    new_index = np.cumsum(alive) - 1
+    tri = tri[alive]
+    nbr = nbr[alive]
+    nbr = np.where(nbr >= 0, new_index[np.maximum(nbr, 0)], -1)
+    return np.ascontiguousarray(tri), np.ascontiguousarray(nbr)
 
 
 def _border_loop(tri: np.ndarray, nbr: np.ndarray, rank: np.ndarray) -> np.ndarray:

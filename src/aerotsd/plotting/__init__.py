@@ -1,1 +1,1 @@
-"""aerotsd.plotting"""
+"""aerotsd.plotting: functions of result objects only."""

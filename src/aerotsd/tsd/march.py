@@ -22,7 +22,7 @@ from .solver import BlockSolver, SolverDivergence
 @dataclass
 class SteadyControls:
     max_iter: int = 3000
-    tol: float = 1e-7              # RMS residual at which the iteration stops
+    tol: float = 1e-5              # stop when the RMS residual has dropped by this factor
     s_min: float | None = None     # default: (dz0 / 2)^2, the finest cell
     s_max: float = 400.0
     cycle: int = 8
@@ -66,7 +66,7 @@ def solve_steady(solver: BlockSolver, bc: SurfaceCondition, controls: SteadyCont
                                    "lower steady.s_max (the largest pseudo time step)")
         if log and it % 100 == 0:
             log(f"  iter {it:5d}  rms {info.rms:.3e}  max {info.max:.3e} at {info.argmax}")
-        if info.rms < c.tol:
+        if info.rms < c.tol * r_first:
             h.converged = True
             break
     h.wall_time = _time.perf_counter() - t0

@@ -1,0 +1,79 @@
+"""Command line: thin sub-commands over the library (`aerotsd run|bench|modes`)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+
+def _run(args) -> int:
+    from .io.case import load_case
+    from .run import run_case
+
+    case, base = load_case(args.case)
+    out = Path(args.output) if args.output else Path(case.name)
+    res = run_case(case, base, out, log=None if args.quiet else print)
+    if res.error:
+        print(f"error: {res.error}\nresults computed up to the failure are in {out / 'results.h5'}", file=sys.stderr)
+        return 3
+    if not args.quiet:
+        print(f"wrote {out / 'results.h5'} ({res.stats['wall_time_s']:.1f} s)")
+    return 0
+
+
+def _bench(args) -> int:
+    from .bench import main_json
+
+    print(main_json(args.iterations))
+    return 0
+
+
+def _modes(args) -> int:
+    try:
+        from .structure import compute_modes
+    except ImportError as exc:  # pragma: no cover - depends on the structure package state
+        print(f"error: the structural solver interface is not available: {exc}", file=sys.stderr)
+        return 2
+    model = compute_modes(args.bdf, workdir=args.workdir, n_modes=args.n_modes)
+    for i, f in enumerate(model.frequencies_hz, 1):
+        print(f"mode {i:3d}: {f:10.4f} Hz")
+    if args.output:
+        model.to_hdf5(args.output)
+        print(f"wrote {args.output}")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="aerotsd", description="Transonic small-disturbance aeroelastic analysis")
+    sub = p.add_subparsers(dest="command", required=True)
+    r = sub.add_parser("run", help="run a case file (steady or forced motion)")
+    r.add_argument("case")
+    r.add_argument("-o", "--output", help="output folder (default: a folder named after the case)")
+    r.add_argument("-q", "--quiet", action="store_true")
+    r.set_defaults(func=_run)
+    b = sub.add_parser("bench", help="benchmark the AF step on a ~250,000-node grid")
+    b.add_argument("--json", action="store_true", help="print JSON (the only format)")
+    b.add_argument("--iterations", type=int, default=20)
+    b.set_defaults(func=_bench)
+    m = sub.add_parser("modes", help="normal modes of a NASTRAN deck with MYSTRAN (SOL 103)")
+    m.add_argument("bdf")
+    m.add_argument("--workdir")
+    m.add_argument("--n-modes", type=int)
+    m.add_argument("-o", "--output", help="write the modal model to this HDF5 file")
+    m.set_defaults(func=_modes)
+    return p
+
+
+def main(argv=None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except (ValueError, FileNotFoundError) as exc:
+        # case, geometry, grid and input errors name their field; no traceback for bad input
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

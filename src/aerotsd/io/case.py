@@ -1,0 +1,179 @@
+"""Case files: YAML validated by pydantic; every error names the field and what is allowed."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Literal
+
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+
+
+class CaseError(ValueError):
+    """A case file that cannot be run; the message names the field(s)."""
+
+
+class _Model(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class Coefficients(_Model):
+    F: float
+    G: float
+    H: float
+
+
+class Flow(_Model):
+    mach: float = Field(gt=0.0, lt=2.0, description="free-stream Mach number")
+    alpha_deg: float = Field(0.0, ge=-10.0, le=10.0, description="angle of attack (small disturbance)")
+    gamma: float = Field(1.4, gt=1.0, lt=2.0)
+    coefficients: Literal["nasa_ames", "classical"] | Coefficients = "nasa_ames"
+
+
+class Trapezoid(_Model):
+    root_chord: float = Field(gt=0.0)
+    tip_chord: float = Field(gt=0.0)
+    semispan: float = Field(gt=0.0)
+    sweep_le_deg: float = Field(0.0, gt=-80.0, lt=80.0)
+
+
+class AspectRatio(_Model):
+    aspect_ratio: float = Field(gt=0.0, description="full-span aspect ratio")
+    taper_ratio: float = Field(gt=0.0, le=1.0)
+    sweep_le_deg: float = Field(0.0, gt=-80.0, lt=80.0)
+    root_chord: float = Field(1.0, gt=0.0)
+
+
+class Stations(_Model):
+    y: list[float]
+    x_le: list[float]
+    chord: list[float]
+
+
+class ControlSurfaceSpec(_Model):
+    name: str
+    hinge_fraction: float | tuple[float, float]
+    y_start: float
+    y_end: float
+
+
+class Geometry(_Model):
+    planform: Literal["agard445", "f5"] | Trapezoid | AspectRatio | Stations
+    section: str | dict = "flat plate"
+    tip_section: str | dict | None = None
+    twist_deg: tuple[float, float] = (0.0, 0.0)
+    incidence_deg: float = 0.0
+    control_surfaces: list[ControlSurfaceSpec] = []
+    quasi_2d: bool = False
+
+
+class Grid(_Model):
+    n_chord: int = Field(40, ge=4, le=1000)
+    cluster_le: float = Field(0.5, ge=0.0, le=1.0)
+    cluster_te: float = Field(0.3, ge=0.0, le=1.0)
+    x_upstream: float = Field(10.0, gt=0.0)
+    x_downstream: float = Field(15.0, gt=0.0)
+    stretch_x: float = Field(1.15, ge=1.0, le=1.5)
+    n_span: int = Field(16, ge=1, le=500)
+    cluster_tip: float = Field(0.3, ge=0.0, le=1.0)
+    y_outboard: float = Field(1.5, gt=0.0)
+    stretch_y: float = Field(1.15, ge=1.0, le=1.5)
+    dz0: float = Field(0.02, gt=0.0)
+    z_far: float = Field(10.0, gt=0.0)
+    stretch_z: float = Field(1.15, ge=1.0, le=1.5)
+
+
+class Block(_Model):
+    orientation: Literal["horizontal", "vertical"] = "horizontal"
+    faces: dict[Literal["xmin", "xmax", "ymin", "ymax", "zmin", "zmax"],
+                Literal["farfield", "symmetry", "antisymmetry"]] = {}
+
+
+class SteadyRun(_Model):
+    max_iter: int = Field(3000, ge=1)
+    tol: float = Field(1e-5, gt=0.0, lt=1.0, description="relative drop of the RMS residual")
+    s_max: float = Field(400.0, gt=0.0)
+
+
+class Motion(_Model):
+    kind: Literal["pitch", "plunge", "control"]
+    axis_x: float = Field(0.25, description="pitch axis x from the root leading edge, in root chords")
+    control: str | None = None
+    amplitude_deg: float = Field(0.1, description="pitch or hinge amplitude (deg); plunge: root chords")
+    mean_deg: float = 0.0
+    reduced_frequency: float = Field(gt=0.0, description="k = omega c_r / (2 U)")
+
+
+class Run(_Model):
+    kind: Literal["steady", "forced"] = "steady"
+    steady: SteadyRun = SteadyRun()
+    motion: Motion | None = None
+    time_order: Literal[1, 2] = 2
+    steps_per_cycle: int = Field(64, ge=8)
+    cycles: int = Field(3, ge=1)
+    harmonic_cycles: int = Field(1, ge=1)
+    max_inner: int = Field(6, ge=1)
+    inner_tol: float = Field(1e-3, gt=0.0)
+
+    @field_validator("harmonic_cycles")
+    @classmethod
+    def _hc(cls, v, info):
+        cyc = info.data.get("cycles", 3)
+        if v > cyc:
+            raise ValueError(f"must not exceed run.cycles ({cyc})")
+        return v
+
+
+class Output(_Model):
+    sections: list[float] = Field([0.18, 0.51, 0.72], description="semispan fractions for Cp plots")
+    plots: bool = True
+
+
+class Case(_Model):
+    name: str
+    flow: Flow
+    geometry: Geometry
+    grid: Grid = Grid()
+    block: Block = Block()
+    run: Run = Run()
+    output: Output = Output()
+
+    @field_validator("name")
+    @classmethod
+    def _name(cls, v):
+        if not v or any(c in v for c in "/\\"):
+            raise ValueError("must be a non-empty name without path separators")
+        return v
+
+
+def _format(err: ValidationError) -> str:
+    lines = []
+    for e in err.errors():
+        loc = ".".join(str(p) for p in e["loc"] if not str(p).startswith(("Trapezoid", "AspectRatio", "Stations")))
+        msg = e["msg"]
+        if e["type"] == "extra_forbidden":
+            msg = "unknown key (not allowed here)"
+        lines.append(f"  {loc}: {msg}" + (f" (got {e['input']!r})" if e["type"] != "missing" and not isinstance(e.get("input"), dict) else ""))
+    return "\n".join(lines)
+
+
+def load_case(path: str | Path) -> tuple[Case, Path]:
+    """Read and validate a case file; returns the case and its folder (for relative files)."""
+    p = Path(path)
+    if not p.is_file():
+        raise CaseError(f"case file not found: {p}")
+    try:
+        data = yaml.safe_load(p.read_text())
+    except yaml.YAMLError as exc:
+        raise CaseError(f"{p}: not valid YAML: {exc}") from None
+    if not isinstance(data, dict):
+        raise CaseError(f"{p}: the case must be a mapping of sections (name, flow, geometry, ...)")
+    try:
+        return Case.model_validate(data), p.parent
+    except ValidationError as exc:
+        raise CaseError(f"{p}: invalid case:\n{_format(exc)}") from None
+
+
+def case_to_yaml(case: Case) -> str:
+    """The fully resolved case (defaults filled in), as stored in every results file."""
+    return yaml.safe_dump(case.model_dump(mode="json"), sort_keys=False)
