@@ -43,14 +43,15 @@ def test_toms526_published_table(toms526):
     assert expected.size == 30
     zi = akima526(x, y, z, xi, yi, ncp=4)
     err = np.abs(zi - expected)
-    assert err.max() <= 0.005, f"max deviation {err.max():.4f} at {xi[err.argmax()], yi[err.argmax()]}"
+    k = err.argmax()
+    assert err.max() <= 0.005, f"max deviation {err.max():.4f} at ({xi[k]}, {yi[k]})"
     # the operator form gives the same table
     op = Akima526Operator(x, y, xi, yi, ncp=4)
     assert np.abs(op(z) - expected).max() <= 0.005
 
 
 def test_toms526_ncp_matters(toms526):
-    """Guard that the table discriminates: NCP = 3 misses it (a test that cannot fail is no test)."""
+    """The table discriminates: NCP = 3 misses it (so the test above can fail)."""
     x, y, z, xi, yi, expected = toms526
     assert np.abs(akima526(x, y, z, xi, yi, ncp=3) - expected).max() > 0.005
 
@@ -64,7 +65,8 @@ def test_toms760_published_table(toms760):
     assert expected.size == 437
     zi = akima760(xd, yd, zd, xi, yi)
     err = np.abs(zi - expected)
-    assert err.max() <= 1e-3, f"max deviation {err.max():.2e} at {xi[err.argmax()], yi[err.argmax()]}"
+    k = err.argmax()
+    assert err.max() <= 1e-3, f"max deviation {err.max():.2e} at ({xi[k]}, {yi[k]})"
     # the ring of 19 x 23 - 17 x 21 = 80 targets outside the grid exercises the extrapolation
     outside = (xi < xd[0]) | (xi > xd[-1]) | (yi < yd[0]) | (yi > yd[-1])
     assert outside.sum() == 80

@@ -49,8 +49,8 @@ class GridAxis:
         if np.any(steps <= 0.0):
             k = int(np.argmax(steps <= 0.0))
             raise InterpolationInputError(
-                f"{name}: must be strictly increasing; {name}[{k + 1}] = {c[k + 1]!r} is not "
-                f"greater than {name}[{k}] = {c[k]!r}"
+                f"{name}: must be strictly increasing; {name}[{k + 1}] = {float(c[k + 1])!r} "
+                f"is not greater than {name}[{k}] = {float(c[k])!r}"
             )
         self.name = name
         self.coords = c

@@ -270,7 +270,8 @@ def evaluate(tri, kind, index, z, d, xt, yt):
             i0 = h[k]
             dx, dy = px - x[i0], py - y[i0]
             zz, zx, zy, zxx, zxy, zyy = data[i0]
-            out[it] = zz + zx * dx + zy * dy + 0.5 * zxx * dx ** 2 + zxy * dx * dy + 0.5 * zyy * dy ** 2
+            out[it] = (zz + zx * dx + zy * dy
+                       + 0.5 * zxx * dx ** 2 + zxy * dx * dy + 0.5 * zyy * dy ** 2)
     return out
 
 

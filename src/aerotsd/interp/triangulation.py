@@ -29,7 +29,7 @@ from .validation import InterpolationInputError
 
 __all__ = ["Triangulation", "Location", "delaunay_triangulation"]
 
-# Relative in-circle tolerance deciding "cocircular" (rounding of O(1e-16) coordinates, with margin).
+# Relative in-circle tolerance deciding "cocircular" (rounding of the coordinates, with margin).
 INCIRCLE_RTOL = 1e-10
 # Twice the area over the longest edge squared below which a triangle is a collinear sliver.
 SLIVER_RTOL = 1e-12
@@ -88,8 +88,8 @@ def delaunay_triangulation(x: np.ndarray, y: np.ndarray) -> Triangulation:
     if len(qh.coplanar):
         i = int(qh.coplanar[0, 0])
         raise InterpolationInputError(
-            f"x/y: point {i} ({x[i]!r}, {y[i]!r}) is too close to another point to be "
-            "triangulated; points must be distinct to more than rounding"
+            f"x/y: point {i} ({float(x[i])!r}, {float(y[i])!r}) is too close to another point "
+            "to be triangulated; points must be distinct to more than rounding"
         )
     tri, nbr = _remove_border_slivers(x, y, qh.simplices.astype(np.int64),
                                       qh.neighbors.astype(np.int64))

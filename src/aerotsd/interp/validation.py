@@ -39,10 +39,10 @@ def check_finite(name: str, v: np.ndarray) -> None:
     """Raise if ``v`` holds NaN or infinity, naming the first bad index."""
     bad = ~np.isfinite(v)
     if bad.any():
-        first = np.unravel_index(int(np.argmax(bad)), v.shape)
-        first = first[0] if len(first) == 1 else first
+        first = tuple(int(i) for i in np.unravel_index(int(np.argmax(bad)), v.shape))
+        where = ", ".join(map(str, first))
         raise InterpolationInputError(
-            f"{name}: must be finite (no NaN or inf); {name}[{first}] = {v[first]}"
+            f"{name}: must be finite (no NaN or inf); {name}[{where}] = {v[first]}"
         )
 
 
@@ -73,7 +73,7 @@ def scattered_points(xname: str, yname: str, x, y, *, min_size: int):
         i, j = sorted((int(order[k]), int(order[k + 1])))
         raise InterpolationInputError(
             f"{xname}/{yname}: points must be distinct; points {i} and {j} are both "
-            f"({x[i]!r}, {y[i]!r})"
+            f"({float(x[i])!r}, {float(y[i])!r})"
         )
     c = np.column_stack((x - x.mean(), y - y.mean()))
     s = np.linalg.svd(c, compute_uv=False)
@@ -94,7 +94,8 @@ def target_points(xname: str, yname: str, xi, yi):
         xa = np.asarray(xi, dtype=np.float64)
         ya = np.asarray(yi, dtype=np.float64)
     except (TypeError, ValueError) as exc:
-        raise InterpolationInputError(f"{xname}/{yname}: must be arrays of real numbers ({exc})") from None
+        raise InterpolationInputError(
+            f"{xname}/{yname}: must be arrays of real numbers ({exc})") from None
     if xa.shape != ya.shape:
         raise InterpolationInputError(
             f"{xname}/{yname}: must have the same shape; got {xa.shape} and {ya.shape}"
