@@ -17,6 +17,7 @@ run:
   kind: forced
   steady:
     max_iter: 1500
+    s_max: 40.0      # the default 400 diverges at M = 0.9 on this grid
   motion:
     kind: pitch
     axis_x: 0.5

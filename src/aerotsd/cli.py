@@ -30,16 +30,17 @@ def _bench(args) -> int:
 
 
 def _modes(args) -> int:
+    from .structure import MystranError, OptionalDependencyError, StructureError, compute_modes, write_modal_hdf5
+
     try:
-        from .structure import compute_modes
-    except ImportError as exc:  # pragma: no cover - depends on the structure package state
-        print(f"error: the structural solver interface is not available: {exc}", file=sys.stderr)
-        return 2
-    model = compute_modes(args.bdf, workdir=args.workdir, n_modes=args.n_modes)
+        model = compute_modes(args.bdf, workdir=args.workdir, n_modes=args.n_modes)
+    except (StructureError, MystranError, OptionalDependencyError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 1
     for i, f in enumerate(model.frequencies_hz, 1):
         print(f"mode {i:3d}: {f:10.4f} Hz")
     if args.output:
-        model.to_hdf5(args.output)
+        write_modal_hdf5(model, args.output)
         print(f"wrote {args.output}")
     return 0
 
@@ -59,7 +60,7 @@ def build_parser() -> argparse.ArgumentParser:
     m = sub.add_parser("modes", help="normal modes of a NASTRAN deck with MYSTRAN (SOL 103)")
     m.add_argument("bdf")
     m.add_argument("--workdir")
-    m.add_argument("--n-modes", type=int)
+    m.add_argument("-n", "--n-modes", type=int)
     m.add_argument("-o", "--output", help="write the modal model to this HDF5 file")
     m.set_defaults(func=_modes)
     return p

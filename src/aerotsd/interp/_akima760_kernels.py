@@ -3,7 +3,8 @@
 Shapes: extended grid data ``ze[n0x, n0y]`` (``ze[i, j] = z(x_i, y_j)``, supplemented to at least
 4 points per axis); per axis and real node ``i``: stencil indices ``idx[n, 4, 3]`` into the
 extended axis (-1 when the stencil is unusable), offsets ``off[n, 4, 3] = x_k - x_i`` and
-Lagrange coefficients ``cof[n, 4, 3]``; outputs ``zx, zy, zxy[nx, ny]``.
+derivative weights ``g[n, 4, 3] = c_k / x_k`` of the Lagrange cubic (primary estimate
+``sum_k g_k (z_k - z_i)``); outputs ``zx, zy, zxy[nx, ny]``.
 The NumPy twin is :func:`aerotsd.interp.reference.rg_pdrv`.
 """
 
@@ -14,6 +15,8 @@ import numpy as np
 
 # VOLF <= EPSLN_RTOL * sum(z^2) over the stencil: data on a line to rounding, "infinite weight".
 EPSLN_RTOL = 1e-12
+# Nodes are processed in this many blocks (per-block scratch arrays; enough blocks to balance).
+_BLOCKS = 256
 
 
 @numba.njit(cache=True)
@@ -55,102 +58,100 @@ def _combine(pe, volf, wd, eps, cnt):
     return swp / sw
 
 
+@numba.njit(cache=True)
+def _first(zl, z00, off, g, pe, volf, wd, eps, a, b, cnt):
+    """Append the primary estimate of one 1-D stencil (values ``zl[3]``); store its line fit."""
+    pe[cnt] = g[0] * (zl[0] - z00) + g[1] * (zl[1] - z00) + g[2] * (zl[2] - z00)
+    aa, bb, vf = _line_fit(off[0], off[1], off[2], z00, zl[0], zl[1], zl[2])
+    volf[cnt] = vf
+    wd[cnt] = off[0] * off[0] + off[1] * off[1] + off[2] * off[2]
+    eps[cnt] = EPSLN_RTOL * (z00 * z00 + zl[0] * zl[0] + zl[1] * zl[1] + zl[2] * zl[2])
+    return aa, bb
+
+
 @numba.njit(parallel=True, cache=True)
-def rg_pdrv(ze, nx, ny, xidx, xoff, xcof, yidx, yoff, ycof, zx, zy, zxy):
+def rg_pdrv(ze, nx, ny, xidx, xoff, xg, yidx, yoff, yg, zx, zy, zxy):
     """Estimates ``zx, zy, zxy[nx, ny]`` at the real grid nodes (akima.md 2.3(a), RGPD3P)."""
-    for node in numba.prange(nx * ny):
-        i = node // ny
-        j = node % ny
-        z00 = ze[i, j]
+    nn = nx * ny
+    nb = min(nn, _BLOCKS)
+    for blk in numba.prange(nb):
         pe = np.empty(16)
         volf = np.empty(16)
         wd = np.empty(16)
         eps = np.empty(16)
-        ax = np.zeros(4)
-        bx = np.zeros(4)
-        ay = np.zeros(4)
-        by = np.zeros(4)
-        # zx: four stencils along the row
-        cnt = 0
-        for s in range(4):
-            if xidx[i, s, 0] < 0:
-                continue
-            o = xoff[i, s]
-            c = xcof[i, s]
-            z1 = ze[xidx[i, s, 0], j]
-            z2 = ze[xidx[i, s, 1], j]
-            z3 = ze[xidx[i, s, 2], j]
-            pe[cnt] = c[0] * (z1 - z00) / o[0] + c[1] * (z2 - z00) / o[1] + c[2] * (z3 - z00) / o[2]
-            ax[s], bx[s], volf[cnt] = _line_fit(o[0], o[1], o[2], z00, z1, z2, z3)
-            wd[cnt] = o[0] * o[0] + o[1] * o[1] + o[2] * o[2]
-            eps[cnt] = EPSLN_RTOL * (z00 * z00 + z1 * z1 + z2 * z2 + z3 * z3)
-            cnt += 1
-        zx[i, j] = _combine(pe, volf, wd, eps, cnt)
-        # zy: four stencils along the column
-        cnt = 0
-        for t in range(4):
-            if yidx[j, t, 0] < 0:
-                continue
-            o = yoff[j, t]
-            c = ycof[j, t]
-            z1 = ze[i, yidx[j, t, 0]]
-            z2 = ze[i, yidx[j, t, 1]]
-            z3 = ze[i, yidx[j, t, 2]]
-            pe[cnt] = c[0] * (z1 - z00) / o[0] + c[1] * (z2 - z00) / o[1] + c[2] * (z3 - z00) / o[2]
-            ay[t], by[t], volf[cnt] = _line_fit(o[0], o[1], o[2], z00, z1, z2, z3)
-            wd[cnt] = o[0] * o[0] + o[1] * o[1] + o[2] * o[2]
-            eps[cnt] = EPSLN_RTOL * (z00 * z00 + z1 * z1 + z2 * z2 + z3 * z3)
-            cnt += 1
-        zy[i, j] = _combine(pe, volf, wd, eps, cnt)
-        # zxy: the 16 combinations of an x- and a y-stencil
-        cnt = 0
-        xs = np.zeros(4)
-        ys = np.zeros(4)
-        ii = np.empty(4, dtype=np.int64)
-        jj = np.empty(4, dtype=np.int64)
-        ii[0] = i
-        jj[0] = j
-        for s in range(4):
-            if xidx[i, s, 0] < 0:
-                continue
+        zr = np.empty((4, 3))   # row values of the x-stencils
+        zc = np.empty((4, 3))   # column values of the y-stencils
+        ax = np.empty(4)
+        bx = np.empty(4)
+        ay = np.empty(4)
+        by = np.empty(4)
+        zq = np.empty((3, 3))
+        for node in range(blk * nn // nb, (blk + 1) * nn // nb):
+            i = node // ny
+            j = node - i * ny
+            z00 = ze[i, j]
+            cnt = 0
+            for s in range(4):
+                if xidx[i, s, 0] >= 0:
+                    for k in range(3):
+                        zr[s, k] = ze[xidx[i, s, k], j]
+                    ax[s], bx[s] = _first(zr[s], z00, xoff[i, s], xg[i, s], pe, volf, wd, eps,
+                                          ax[s], bx[s], cnt)
+                    cnt += 1
+            zx[i, j] = _combine(pe, volf, wd, eps, cnt)
+            cnt = 0
             for t in range(4):
-                if yidx[j, t, 0] < 0:
+                if yidx[j, t, 0] >= 0:
+                    for k in range(3):
+                        zc[t, k] = ze[i, yidx[j, t, k]]
+                    ay[t], by[t] = _first(zc[t], z00, yoff[j, t], yg[j, t], pe, volf, wd, eps,
+                                          ay[t], by[t], cnt)
+                    cnt += 1
+            zy[i, j] = _combine(pe, volf, wd, eps, cnt)
+            # zxy: the 16 combinations of an x- and a y-stencil (4 x 4 points each)
+            cnt = 0
+            for s in range(4):
+                if xidx[i, s, 0] < 0:
                     continue
-                for k in range(3):
-                    xs[k + 1] = xoff[i, s, k]
-                    ys[k + 1] = yoff[j, t, k]
-                    ii[k + 1] = xidx[i, s, k]
-                    jj[k + 1] = yidx[j, t, k]
-                est = 0.0
-                for p in range(1, 4):
-                    zp0 = ze[ii[p], j]
-                    for q in range(1, 4):
-                        dzz = ze[ii[p], jj[q]] - zp0 - ze[i, jj[q]] + z00
-                        est += xcof[i, s, p - 1] * ycof[j, t, q - 1] * dzz / (xs[p] * ys[q])
-                b00 = 0.5 * (ax[s] + ay[t])
-                b10 = bx[s]
-                b01 = by[t]
-                sx = xs[1] + xs[2] + xs[3]
-                sy = ys[1] + ys[2] + ys[3]
-                sxx = xs[1] ** 2 + xs[2] ** 2 + xs[3] ** 2
-                syy = ys[1] ** 2 + ys[2] ** 2 + ys[3] ** 2
-                sxyz = 0.0
-                szz = 0.0
-                for p in range(4):
-                    for q in range(4):
-                        zpq = ze[ii[p], jj[q]]
-                        sxyz += xs[p] * ys[q] * zpq
-                        szz += zpq * zpq
-                b11 = (sxyz - b00 * sx * sy - b10 * sxx * sy - b01 * sx * syy) / (sxx * syy)
-                v = 0.0
-                for p in range(4):
-                    for q in range(4):
-                        r = (ze[ii[p], jj[q]] - b00 - b10 * xs[p] - b01 * ys[q]
-                             - b11 * xs[p] * ys[q])
-                        v += r * r
-                pe[cnt] = est
-                volf[cnt] = v
-                wd[cnt] = sxx * syy
-                eps[cnt] = EPSLN_RTOL * szz
-                cnt += 1
-        zxy[i, j] = _combine(pe, volf, wd, eps, cnt)
+                xo = xoff[i, s]
+                sx = xo[0] + xo[1] + xo[2]
+                sxx = xo[0] * xo[0] + xo[1] * xo[1] + xo[2] * xo[2]
+                for t in range(4):
+                    if yidx[j, t, 0] < 0:
+                        continue
+                    yo = yoff[j, t]
+                    sy = yo[0] + yo[1] + yo[2]
+                    syy = yo[0] * yo[0] + yo[1] * yo[1] + yo[2] * yo[2]
+                    est = 0.0
+                    sxyz = 0.0
+                    szz = z00 * z00
+                    for p in range(3):
+                        ip = xidx[i, s, p]
+                        szz += zr[s, p] * zr[s, p] + zc[t, p] * zc[t, p]
+                        for q in range(3):
+                            v = ze[ip, yidx[j, t, q]]
+                            zq[p, q] = v
+                            est += xg[i, s, p] * yg[j, t, q] * (v - zr[s, p] - zc[t, q] + z00)
+                            sxyz += xo[p] * yo[q] * v
+                            szz += v * v
+                    # plane from the 1-D line fits, then the least-squares xy coefficient
+                    b00 = 0.5 * (ax[s] + ay[t])
+                    b10 = bx[s]
+                    b01 = by[t]
+                    b11 = (sxyz - b00 * sx * sy - b10 * sxx * sy - b01 * sx * syy) / (sxx * syy)
+                    r = z00 - b00
+                    vf = r * r
+                    for p in range(3):
+                        r = zr[s, p] - b00 - b10 * xo[p]
+                        vf += r * r
+                        r = zc[t, p] - b00 - b01 * yo[p]
+                        vf += r * r
+                        for q in range(3):
+                            r = zq[p, q] - b00 - b10 * xo[p] - b01 * yo[q] - b11 * xo[p] * yo[q]
+                            vf += r * r
+                    pe[cnt] = est
+                    volf[cnt] = vf
+                    wd[cnt] = sxx * syy
+                    eps[cnt] = EPSLN_RTOL * szz
+                    cnt += 1
+            zxy[i, j] = _combine(pe, volf, wd, eps, cnt)

@@ -160,6 +160,8 @@ def y_fluxes(phi_p, phit_p, xi_p, y_p, J_f, xiy_y, H, mach, kind0, kind1, ct0_dt
                         sy0[i, k] = mach * ct0_dt / J
                     else:
                         sy0[i, k] = q / h * (1.0 - _ghost_gain(kind0))
+                        if kind0 == SYMMETRY:
+                            flux = 0.0  # phi_y = 0 exactly (a mirror ghost alone gives phi_eta = 0)
                     Qy[i, g, k] = 0.0
                 elif g == nj:
                     if kind1 == FARFIELD:
@@ -167,6 +169,8 @@ def y_fluxes(phi_p, phit_p, xi_p, y_p, J_f, xiy_y, H, mach, kind0, kind1, ct0_dt
                         sy1[i, k] = -mach * ct0_dt / J
                     else:
                         sy1[i, k] = q / h * (_ghost_gain(kind1) - 1.0)
+                        if kind1 == SYMMETRY:
+                            flux = 0.0
                     Qy[i, g, k] = 0.0
                 Fy[i, g, k] = flux
 

@@ -194,6 +194,8 @@ def _y_faces(solver, p, phit, ct0_dt):
             s_out.append(np.full((g.ni, g.nk), sign * c.mach * ct0_dt / Jb))
         else:
             s_out.append(dflux(Qy[:, f], GAIN[kind]))
+            if kind == SYMMETRY:
+                Fy[:, f] = 0.0   # symmetry plane: phi_y = 0 (notes §5.3)
     Qy[:, [0, nj]] = 0.0
     return Fy, Qy, s_out[0], s_out[1]
 

@@ -1,0 +1,54 @@
+"""A coarse version of the examples runs end to end and writes a complete results.h5."""
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from aerotsd.io.case import Case
+from aerotsd.io.results import read_results
+from aerotsd.run import run_case
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def _coarse(name, **grid):
+    data = yaml.safe_load((ROOT / "examples" / name).read_text())
+    data["grid"].update(dict(n_chord=10, n_span=5, dz0=0.06, x_upstream=4, x_downstream=5, z_far=4, y_outboard=1.0), **grid)
+    data["run"]["steady"]["max_iter"] = 200
+    return Case.model_validate(data)
+
+
+def test_agard_steady_coarse(tmp_path):
+    case = _coarse("agard445/steady.yaml")
+    res = run_case(case, None, tmp_path)
+    assert res.error is None
+    r = read_results(tmp_path / "results.h5")
+    assert r["attrs"]["status"] == "ok"
+    resolved = yaml.safe_load(r["attrs"]["case_yaml"])
+    assert resolved["flow"]["mach"] == 0.96 and resolved["grid"]["n_chord"] == 10
+    stats = json.loads(r["attrs"]["run_stats"])
+    assert stats["nodes"] == int(np.prod(stats["grid_shape"]))
+    # acceptance 3 in 3-D: symmetric section at alpha = 0 -> Cp upper = lower to round-off, CL = 0
+    cu, cl = r["steady/cp_up"], r["steady/cp_lo"]
+    assert np.abs(cu - cl).max() <= 1e-12 * np.abs(cu).max()
+    assert abs(r["attrs"].get("CL", 0.0)) < 1e-12 and abs(res.steady_loads.CL) < 1e-12
+    assert (tmp_path / "cp_steady.png").stat().st_size > 0
+
+
+def test_f5_pitch_coarse(tmp_path):
+    case = _coarse("f5wing/pitch.yaml")
+    data = case.model_dump()
+    data["run"].update(steps_per_cycle=16, cycles=1, max_inner=2)
+    case = Case.model_validate(data)
+    res = run_case(case, None, tmp_path)
+    assert res.error is None
+    r = read_results(tmp_path / "results.h5")
+    assert "forced/harmonics/cp_up_re" in r and "forced/harmonics/CL_im" in r
+    assert r["forced/t"].size == 16
+    for part in ("real", "imaginary"):
+        assert (tmp_path / f"cp_{part}.png").stat().st_size > 0
+    # pitching nose up about mid-root-chord raises the lift: in-phase part of dCL/dalpha > 0
+    assert np.real(res.forced.harmonics["CL"]) > 0

@@ -1,0 +1,45 @@
+"""Bad input stops before any work with an error naming the field (issue 2, 'Bad input')."""
+
+import textwrap
+
+import pytest
+
+from aerotsd.cli import main
+
+GOOD = """
+name: t
+flow: {mach: 0.5}
+geometry: {planform: {root_chord: 1.0, tip_chord: 0.5, semispan: 2.0}, section: NACA 0012}
+grid: {n_chord: 8, n_span: 4}
+"""
+
+
+def _run(tmp_path, text, capsys):
+    p = tmp_path / "case.yaml"
+    p.write_text(textwrap.dedent(text))
+    rc = main(["run", str(p), "-o", str(tmp_path / "out"), "-q"])
+    return rc, capsys.readouterr().err
+
+
+@pytest.mark.parametrize("patch, field", [
+    ("flow: {mach: 0.5, bogus: 1}", "flow.bogus"),                                   # unknown key
+    ("flow: {mach: 0.0}", "flow.mach"),                                              # Mach <= 0
+    ("flow: {mach: -0.3}", "flow.mach"),
+    ("grid: {n_chord: 2, n_span: 4}", "grid.n_chord"),                               # too small for the stencil
+    ("geometry: {planform: {root_chord: -1.0, tip_chord: 0.5, semispan: 2.0}}", "root_chord"),  # negative chord
+    ("geometry: {planform: {root_chord: 1.0, tip_chord: 0.5, semispan: 2.0}, section: NACA 9z12}", "geometry.section"),
+    ("geometry: {planform: {y: [0, 1, 0.5], x_le: [0, 0, 0], chord: [1, 1, 1]}}", "y"),  # crosses itself
+])
+def test_bad_case_names_field(tmp_path, capsys, patch, field):
+    key = patch.split(":")[0]
+    lines = [ln for ln in GOOD.strip().splitlines() if not ln.startswith(key + ":")]
+    rc, err = _run(tmp_path, "\n".join(lines + [patch]), capsys)
+    assert rc == 2
+    assert field in err, err
+    assert "Traceback" not in err
+    assert not (tmp_path / "out").exists()  # stopped before any work
+
+
+def test_missing_file(tmp_path, capsys):
+    rc = main(["run", str(tmp_path / "nope.yaml")])
+    assert rc == 2 and "not found" in capsys.readouterr().err
