@@ -59,7 +59,7 @@ def _combine(pe, volf, wd, eps, cnt):
 
 
 @numba.njit(cache=True)
-def _first(zl, z00, off, g, pe, volf, wd, eps, a, b, cnt):
+def _first(zl, z00, off, g, pe, volf, wd, eps, cnt):
     """Append the primary estimate of one 1-D stencil (values ``zl[3]``); store its line fit."""
     pe[cnt] = g[0] * (zl[0] - z00) + g[1] * (zl[1] - z00) + g[2] * (zl[2] - z00)
     aa, bb, vf = _line_fit(off[0], off[1], off[2], z00, zl[0], zl[1], zl[2])
@@ -95,8 +95,7 @@ def rg_pdrv(ze, nx, ny, xidx, xoff, xg, yidx, yoff, yg, zx, zy, zxy):
                 if xidx[i, s, 0] >= 0:
                     for k in range(3):
                         zr[s, k] = ze[xidx[i, s, k], j]
-                    ax[s], bx[s] = _first(zr[s], z00, xoff[i, s], xg[i, s], pe, volf, wd, eps,
-                                          ax[s], bx[s], cnt)
+                    ax[s], bx[s] = _first(zr[s], z00, xoff[i, s], xg[i, s], pe, volf, wd, eps, cnt)
                     cnt += 1
             zx[i, j] = _combine(pe, volf, wd, eps, cnt)
             cnt = 0
@@ -104,8 +103,7 @@ def rg_pdrv(ze, nx, ny, xidx, xoff, xg, yidx, yoff, yg, zx, zy, zxy):
                 if yidx[j, t, 0] >= 0:
                     for k in range(3):
                         zc[t, k] = ze[i, yidx[j, t, k]]
-                    ay[t], by[t] = _first(zc[t], z00, yoff[j, t], yg[j, t], pe, volf, wd, eps,
-                                          ay[t], by[t], cnt)
+                    ay[t], by[t] = _first(zc[t], z00, yoff[j, t], yg[j, t], pe, volf, wd, eps, cnt)
                     cnt += 1
             zy[i, j] = _combine(pe, volf, wd, eps, cnt)
             # zxy: the 16 combinations of an x- and a y-stencil (4 x 4 points each)

@@ -39,8 +39,8 @@ class GridAxis:
 
     Attributes: ``coords[n]`` (strictly increasing); ``ext[n0]`` with n0 = max(4, n) including
     the virtual lines; ``supplement[n0 - n, n]`` Lagrange weights of the virtual values;
-    ``idx, off, cof[n, 4, 3]`` stencil indices (into ``ext``; -1 when unusable), offsets and
-    Lagrange derivative coefficients (akima.md 2.3(a)).
+    ``idx, off, g[n, 4, 3]`` stencil indices (into ``ext``; -1 when unusable), offsets and
+    derivative weights of the Lagrange cubic (akima.md 2.3(a)).
     """
 
     def __init__(self, name: str, coords):
@@ -80,7 +80,8 @@ class GridAxis:
                         o1 * o2 / ((o3 - o1) * (o3 - o2))), axis=-1)
         self.idx = np.ascontiguousarray(idx)
         self.off = np.ascontiguousarray(off)
-        self.cof = np.ascontiguousarray(np.where(ok[:, :, None], cof, 0.0))
+        # primary estimate sum_k g_k (z_k - z_i): g_k = c_k / x_k
+        self.g = np.ascontiguousarray(np.where(ok[:, :, None], cof / off, 0.0))
 
     @property
     def size(self) -> int:
@@ -181,7 +182,7 @@ class Akima760Operator:
         zy = np.empty((nx, ny))
         zxy = np.empty((nx, ny))
         ax, ay = self.x_axis, self.y_axis
-        rg_pdrv(ze, nx, ny, ax.idx, ax.off, ax.cof, ay.idx, ay.off, ay.cof, zx, zy, zxy)
+        rg_pdrv(ze, nx, ny, ax.idx, ax.off, ax.g, ay.idx, ay.off, ay.g, zx, zy, zxy)
         return zx, zy, zxy
 
     def __call__(self, zd) -> np.ndarray:
