@@ -62,10 +62,13 @@ def x_fluxes(phi_p, phit_p, xi_p, y_p, J_n, xiy_x, E, F, G, H, B, mach, kind0, k
              Fx, Px, Mx, sx0, sx1):
     """Engquist-Osher xi-fluxes (with the -B phi_t part) and their Jacobian coefficients.
 
-    Out: Fx[ni+1, nj, nk] face fluxes; Px, Mx[ni+1, nj, nk] = max(a,0)/h, min(a,0)/h with
-    a = dF1^/du the type coefficient (zero on boundary faces); sx0, sx1[nj, nk] derivative of the
-    boundary-face flux by its interior node.
-    Numerical flux (notes §4.2): F_f = g_f(u_f) - gm_f + gm_{f-1}, gm = c2 (max(u,u*) - u*)^2.
+    Numerical flux at face f (notes §4.2, coefficients of face f throughout, so a uniform
+    stream is preserved where the metrics vary): F_f = g_f(u_f) - gm_f(u_f) + gm_f(u_{f-1}),
+    gm_f(v) = c2_f (max(v, u*_f) - u*_f)^2 the supersonic part, u*_f = -c1_f / (2 c2_f).
+    Upstream of face 0: the free stream (u = 0) for supersonic inflow; otherwise u_0 itself.
+    Out: Fx[ni+1, nj, nk]; Px[f] = max(a_f(u_f), 0)/h_f (0 on boundary faces);
+    Mx[f] = min(a_{f+1}(u_f), 0)/h_f, the carried part of face f+1 (Mx[ni] = 0);
+    sx0, sx1[nj, nk] derivative of the boundary-face flux by its interior node.
     """
     ni = phi_p.shape[0] - 2
     nj = phi_p.shape[1] - 2
@@ -73,16 +76,15 @@ def x_fluxes(phi_p, phit_p, xi_p, y_p, J_n, xiy_x, E, F, G, H, B, mach, kind0, k
     sub = mach < 1.0
     for j in prange(nj):
         J = J_n[j]
-        gm_prev = np.zeros(nk)
+        uprev = np.zeros(nk)
         rdy = 1.0 / (y_p[j + 2] - y_p[j])
+        hprev = 1.0
         for f in range(ni + 1):
             h = xi_p[f + 1] - xi_p[f]
             xy = xiy_x[f, j]
             c2 = F * J * J + (G + H) * xy * xy
             for k in range(nk):
-                uL = phi_p[f, j + 1, k + 1]
-                uR = phi_p[f + 1, j + 1, k + 1]
-                u = (uR - uL) / h
+                u = (phi_p[f + 1, j + 1, k + 1] - phi_p[f, j + 1, k + 1]) / h
                 peL = (phi_p[f, j + 2, k + 1] - phi_p[f, j, k + 1]) * rdy
                 peR = (phi_p[f + 1, j + 2, k + 1] - phi_p[f + 1, j, k + 1]) * rdy
                 pe = 0.5 * (peL + peR)
@@ -90,25 +92,33 @@ def x_fluxes(phi_p, phit_p, xi_p, y_p, J_n, xiy_x, E, F, G, H, B, mach, kind0, k
                 c0 = G * pe * pe + (xy / J) * pe
                 g = c0 + (c1 + c2 * u) * u
                 a = c1 + 2.0 * c2 * u
+                if f == 0:
+                    up = 0.0 if (kind0 == FARFIELD and not sub) else u
+                else:
+                    up = uprev[k]
                 gm = 0.0
-                if a < 0.0 and c2 < 0.0:
+                gmc = 0.0
+                if c2 < 0.0:
                     us = -c1 / (2.0 * c2)
-                    gm = c2 * (u - us) * (u - us)
+                    if u > us:
+                        gm = c2 * (u - us) * (u - us)
+                    if up > us:
+                        gmc = c2 * (up - us) * (up - us)
+                ac = c1 + 2.0 * c2 * up
                 w = 1.0 if a < 0.0 else 0.5
-                flux = g - gm + gm_prev[k] - B * (w * phit_p[f, j + 1, k + 1] + (1.0 - w) * phit_p[f + 1, j + 1, k + 1])
+                flux = g - gm + gmc - B * (w * phit_p[f, j + 1, k + 1] + (1.0 - w) * phit_p[f + 1, j + 1, k + 1])
+                if f >= 1:
+                    Mx[f - 1, j, k] = min(ac, 0.0) / hprev
                 if f == 0:
                     Px[f, j, k] = 0.0
-                    Mx[f, j, k] = 0.0
                     if kind0 == FARFIELD and sub:
                         # upstream nonreflecting M phi_t - (1-M) phi_x = 0 (notes §5.3) as a flux
                         flux = mach * (1.0 - mach) * phit_p[1, j + 1, k + 1]
                         sx0[j, k] = mach * (1.0 - mach) * ct0_dt
-                        gm = 0.0
                     else:
                         gg = _ghost_gain(ANTISYMMETRY if kind0 == FARFIELD else kind0)
-                        sx0[j, k] = max(a, 0.0) * (1.0 - gg) / h - B * ct0_dt * (w * gg + 1.0 - w)
-                        if kind0 == FARFIELD:
-                            flux = g - gm - B * (w * phit_p[f, j + 1, k + 1] + (1.0 - w) * phit_p[f + 1, j + 1, k + 1])
+                        slope = max(a, 0.0) if kind0 == FARFIELD else a
+                        sx0[j, k] = slope * (1.0 - gg) / h - B * ct0_dt * (w * gg + 1.0 - w)
                 elif f == ni:
                     Px[f, j, k] = 0.0
                     Mx[f, j, k] = 0.0
@@ -121,9 +131,9 @@ def x_fluxes(phi_p, phit_p, xi_p, y_p, J_n, xiy_x, E, F, G, H, B, mach, kind0, k
                         sx1[j, k] = max(a, 0.0) * (gg - 1.0) / h - B * ct0_dt * (w + (1.0 - w) * gg)
                 else:
                     Px[f, j, k] = max(a, 0.0) / h
-                    Mx[f, j, k] = min(a, 0.0) / h
                 Fx[f, j, k] = flux
-                gm_prev[k] = gm
+                uprev[k] = u
+            hprev = h
 
 
 @nb.njit(**_JIT)
@@ -229,7 +239,8 @@ def residual(phi_p, phit_p, phitt_p, Fx, Fy, xi_p, z_p, dxi, dy, dz, J_n, A, mac
 def xi_sweep(rhs, Px, Mx, sx0, sx1, dxi, J_n, sfac, Bt):
     """Solve L_xi x = rhs along every xi line, in place (rhs[ni, nj, nk] -> x).
 
-    L_xi = I - s (d/dxi)(EO Jacobian - B phi_t part), s = J sfac; bands i-2 .. i+1 (notes §4.2);
+    L_xi = I - s (d/dxi)(EO Jacobian - B phi_t part), s = J sfac; bands i-2 .. i+1 (notes §4.2):
+    dF_f = Px[f] (d_f - d_{f-1}) + Mx[f-1] (d_{f-1} - d_{f-2}) - B ct0/dt (phi_t face weights);
     banded LU without pivoting (lower-triangular in supersonic zones).
     """
     ni, nj, nk = rhs.shape
@@ -243,7 +254,7 @@ def xi_sweep(rhs, Px, Mx, sx0, sx1, dxi, J_n, sfac, Bt):
                 # right face i+1, left face i
                 if i < ni - 1:
                     Pr = Px[i + 1, j, k]
-                    wr = 1.0 if Mx[i + 1, j, k] < 0.0 else 0.5
+                    wr = 1.0 if Pr == 0.0 else 0.5   # supersonic face: phi_t upwinded
                     cu = -sd * (Pr - Bt * (1.0 - wr))
                     dd = -Pr + Mx[i, j, k] - Bt * wr
                 else:
@@ -251,7 +262,7 @@ def xi_sweep(rhs, Px, Mx, sx0, sx1, dxi, J_n, sfac, Bt):
                     dd = sx1[j, k]
                 if i > 0:
                     Pl = Px[i, j, k]
-                    wl = 1.0 if Mx[i, j, k] < 0.0 else 0.5
+                    wl = 1.0 if Pl == 0.0 else 0.5
                     dd -= Pl - Bt * (1.0 - wl)
                     b1 = -sd * (-(Mx[i, j, k] if i < ni - 1 else 0.0) + Pl - Mx[i - 1, j, k] + Bt * wl)
                     b2 = -sd * Mx[i - 1, j, k]

@@ -139,14 +139,17 @@ def _x_faces(solver, p, phit, ct0_dt):
     a = c.E * J + 2.0 * c.F * J * px + 2.0 * c.G * xy * py + (xy / J) * (xy * (1.0 + c.H * px) + c.H * J * py)
     c2 = c.F * J**2 + (c.G + c.H) * xy**2                              # F1^ = ... + c2 u^2
     sup = a < 0.0
+    c2s = np.where(c2 < 0.0, c2, -1.0)
     # EO supersonic part g_-(u) = F1^(u) - F1^(u*) = c2 (u - u*)^2 = a^2/(4 c2) past the vertex
-    gm = np.where(sup & (c2 < 0.0), a**2 / (4.0 * np.where(c2 < 0.0, c2, -1.0)), 0.0)
+    gm = np.where(sup & (c2 < 0.0), a**2 / (4.0 * c2s), 0.0)
     w = np.where(sup, 1.0, 0.5)                                        # upwind / central phi_t
     phit_face = w * phit[:-1, 1:-1, 1:-1] + (1.0 - w) * phit[1:, 1:-1, 1:-1]
-    if kinds[0] == FARFIELD and sub:
-        gm[0] = 0.0              # face 0 carries the nonreflecting flux, no supersonic part
-    # from the face upstream; none enters face 0 (kernel convention, see x_fluxes)
-    gm_in = np.concatenate((np.zeros_like(gm[:1]), gm[:-1]))
+    # the carried part uses face f's own coefficients at the upstream state u_{f-1};
+    # upstream of face 0: the free stream (0) for supersonic inflow, else u_0 (central flux)
+    u0 = np.zeros_like(u[:1]) if (kinds[0] == FARFIELD and not sub) else u[:1]
+    u_up = np.concatenate((u0, u[:-1]))
+    a_up = a + 2.0 * c2 * (u_up - u)                                    # a_f at u_{f-1}
+    gm_in = np.where((a_up < 0.0) & (c2 < 0.0), a_up**2 / (4.0 * c2s), 0.0)
     Fx = F1 - gm + gm_in - c.B * phit_face
     # boundary faces (notes §5.3 as fluxes: E phi_x - B phi_t with phi_x from the condition)
     if kinds[0] == FARFIELD and sub:     # M phi_t - (1-M) phi_x = 0
@@ -154,7 +157,8 @@ def _x_faces(solver, p, phit, ct0_dt):
         sx0 = np.full(Fx.shape[1:], mach * (1.0 - mach) * ct0_dt)
     else:                                # ghost-based (supersonic inflow: phi = 0 antimirror)
         gg = GAIN[ANTISYMMETRY if kinds[0] == FARFIELD else kinds[0]]
-        sx0 = np.maximum(a[0], 0.0) * (1.0 - gg) / h[0] - c.B * ct0_dt * (w[0] * gg + 1.0 - w[0])
+        slope = np.maximum(a[0], 0.0) if kinds[0] == FARFIELD else a[0]
+        sx0 = slope * (1.0 - gg) / h[0] - c.B * ct0_dt * (w[0] * gg + 1.0 - w[0])
     if kinds[1] == FARFIELD and sub:     # M phi_t + (1+M) phi_x = 0
         Fx[ni] = -mach * (1.0 + mach) * phit[ni, 1:-1, 1:-1]
         sx1 = np.full(Fx.shape[1:], -mach * (1.0 + mach) * ct0_dt)
@@ -162,9 +166,10 @@ def _x_faces(solver, p, phit, ct0_dt):
         gg = GAIN[kinds[1]]
         sx1 = np.maximum(a[ni], 0.0) * (gg - 1.0) / h[ni] - c.B * ct0_dt * (w[ni] + (1.0 - w[ni]) * gg)
     Pf = np.maximum(a, 0.0) / h
-    Mf = np.minimum(a, 0.0) / h
     Pf[[0, ni]] = 0.0
-    Mf[[0, ni]] = 0.0
+    # Mf[f] = carried coefficient of face f+1, min(a_{f+1}(u_f), 0)/h_f; Mf[ni] = 0
+    Mf = np.zeros_like(a)
+    Mf[:-1] = np.minimum(a_up[1:], 0.0) / h[:-1]
     return Fx, Pf, Mf, w, sx0, sx1
 
 
