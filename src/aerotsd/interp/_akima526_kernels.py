@@ -5,6 +5,9 @@ Shapes: sources ``x[n], y[n], z[n]``; neighbour lists ``nbr[n, ncp]``; derivativ
 ``index[m]`` (see :mod:`aerotsd.interp.triangulation`); evaluation weights ``vert[m, 3]``
 (source indices, -1 unused) and ``w[m, 3, 6]`` on (z, zx, zy, zxx, zxy, zyy) at those sources.
 NumPy twins are in :mod:`aerotsd.interp.reference`.
+
+``error_model="numpy"`` throughout: divisions do not test for zero (the inputs are validated and every
+divisor is non-degenerate geometry), which lets LLVM optimise the loops (2-3x on the 760 kernel).
 """
 
 from __future__ import annotations
@@ -22,7 +25,7 @@ PAIR_RTOL = 1e-10
 # --------------------------------------------------------------------------------------------
 # Neighbour selection (IDCLDP, akima.md 2.1(b))
 # --------------------------------------------------------------------------------------------
-@numba.njit(parallel=True, cache=True)
+@numba.njit(parallel=True, cache=True, error_model="numpy")
 def select_neighbours(cand, d2, ncp, rtol, out):
     """Pick ``ncp`` nearest of the candidates ``cand[n, k]`` (distances ``d2[n, k]``).
 
@@ -69,7 +72,7 @@ def select_neighbours(cand, d2, ncp, rtol, out):
             out[i, a] = mem[a]
 
 
-@numba.njit(parallel=True, cache=True)
+@numba.njit(parallel=True, cache=True, error_model="numpy")
 def neighbour_area(x, y, nbr, out):
     """Sum over neighbour pairs of |n_z| (twice the projected triangle areas), ``out[n]``.
 
@@ -94,7 +97,7 @@ def neighbour_area(x, y, nbr, out):
 # --------------------------------------------------------------------------------------------
 # Partial derivatives by the vector-product formula (IDPDRV, akima.md 2.1(c))
 # --------------------------------------------------------------------------------------------
-@numba.njit(parallel=True, cache=True)
+@numba.njit(parallel=True, cache=True, error_model="numpy")
 def pdrv_coefficients(x, y, nbr, cx, cy):
     """Coefficients of zx and zy as linear functions of z, ``cx, cy[n, ncp + 1]``.
 
@@ -135,7 +138,7 @@ def pdrv_coefficients(x, y, nbr, cx, cy):
         cy[i, 0] = -ty
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _normal_sum(x, y, f, nbr, i):
     """(N_x, N_y, N_z) for field f at point i: sum of upward a x b over neighbour pairs."""
     ncp = nbr.shape[1]
@@ -165,7 +168,7 @@ def _normal_sum(x, y, f, nbr, i):
     return sx, sy, sz
 
 
-@numba.njit(parallel=True, cache=True)
+@numba.njit(parallel=True, cache=True, error_model="numpy")
 def pdrv_direct(x, y, z, nbr, d):
     """Derivative estimates ``d[n, 5] = (zx, zy, zxx, zxy, zyy)`` computed from z directly.
 
@@ -190,7 +193,7 @@ def pdrv_direct(x, y, z, nbr, d):
 # --------------------------------------------------------------------------------------------
 # The quintic on a triangle (IDPTIP, akima.md 2.1(d)) and the extrapolation (2.1(e))
 # --------------------------------------------------------------------------------------------
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _quintic_coefficients(g, loc, p):
     """Coefficients ``p[6, 6]`` (p[j, k] of u^j v^k) from local data ``loc[3, 6]``.
 
@@ -244,7 +247,7 @@ def _quintic_coefficients(g, loc, p):
     p[2, 3] = h3 - p[2, 2]
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _horner(p, u, v):
     """sum_{j+k<=5} p[j, k] u^j v^k, nested in v then u."""
     s = 0.0
@@ -256,7 +259,7 @@ def _horner(p, u, v):
     return s
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _triangle_frame(x, y, tri, t, xt, yt):
     """Vertices, affine map (a, b, c, d), edge metrics g and local (u, v) of a target."""
     i1, i2, i3 = tri[t, 0], tri[t, 1], tri[t, 2]
@@ -273,7 +276,7 @@ def _triangle_frame(x, y, tri, t, xt, yt):
     return i1, i2, i3, a, b, c, d, g, u, v
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _quintic_hermite(v):
     """Quintic Hermite basis on [0, 1]: value, slope, curvature at 0, then at 1."""
     v2 = v * v
@@ -288,7 +291,7 @@ def _quintic_hermite(v):
             0.5 * v3 - v4 + 0.5 * v5)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _rectangle_local_weights(u, v):
     """Weights ``wl[2, 6]`` of z = P0(v) + u P1(v) + u^2 P2(v) on the local data (z, zu, zv, zuu,
     zuv, zvv) of the two segment ends (akima.md 2.1(e), the 526 form of P2)."""
@@ -315,7 +318,7 @@ def _rectangle_local_weights(u, v):
     return wl
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _segment_frame(x, y, hull, k, xt, yt):
     """Ends, scaled tangent (ex, ey), scaled outward normal (nx, ny) and local (u, v) of a
     target beyond border segment k.  u along the outward normal and v along the segment, both in
@@ -335,7 +338,7 @@ def _segment_frame(x, y, hull, k, xt, yt):
     return i1, i2, ex, ey, nx, ny, u, v
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _to_xy_weights(wl, a, b, c, d, out):
     """Chain rule: weights ``wl[6]`` on (z, zu, zv, zuu, zuv, zvv), with u-direction (a, c) and
     v-direction (b, d), to weights ``out[6]`` on (z, zx, zy, zxx, zxy, zyy)."""
@@ -347,7 +350,7 @@ def _to_xy_weights(wl, a, b, c, d, out):
     out[5] = c * c * wl[3] + c * d * wl[4] + d * d * wl[5]
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _to_local(d5, zv, a, b, c, d, out):
     """Local data ``out[6] = (z, zu, zv, zuu, zuv, zvv)`` from (zx, zy, zxx, zxy, zyy) ``d5``."""
     zx, zy, zxx, zxy, zyy = d5[0], d5[1], d5[2], d5[3], d5[4]
@@ -359,7 +362,7 @@ def _to_local(d5, zv, a, b, c, d, out):
     out[5] = b * b * zxx + 2.0 * b * d * zxy + d * d * zyy
 
 
-@numba.njit(parallel=True, cache=True)
+@numba.njit(parallel=True, cache=True, error_model="numpy")
 def eval_weights(x, y, tri, hull, kind, index, xt, yt, vert, w):
     """Weights ``w[m, 3, 6]`` of each target on the data (z, zx, zy, zxx, zxy, zyy) of its
     sources ``vert[m, 3]`` (-1 where unused).  The quintic is linear in its 18 local data, so
@@ -407,7 +410,7 @@ def eval_weights(x, y, tri, hull, kind, index, xt, yt, vert, w):
             w[it, 0, 5] = 0.5 * dy * dy
 
 
-@numba.njit(parallel=True, cache=True)
+@numba.njit(parallel=True, cache=True, error_model="numpy")
 def eval_direct(x, y, z, d, tri, hull, kind, index, xt, yt, zt):
     """Values ``zt[m]`` from the data ``z[n]`` and derivatives ``d[n, 5]`` directly: the 21
     coefficients of the quintic are formed from the data, then evaluated."""

@@ -6,6 +6,9 @@ extended axis (-1 when the stencil is unusable), offsets ``off[n, 4, 3] = x_k - 
 derivative weights ``g[n, 4, 3] = c_k / x_k`` of the Lagrange cubic (primary estimate
 ``sum_k g_k (z_k - z_i)``); outputs ``zx, zy, zxy[nx, ny]``.
 The NumPy twin is :func:`aerotsd.interp.reference.rg_pdrv`.
+
+``error_model="numpy"`` throughout: divisions do not test for zero (the inputs are validated and every
+divisor is non-degenerate geometry), which lets LLVM optimise the loops (2-3x on the 760 kernel).
 """
 
 from __future__ import annotations
@@ -19,7 +22,7 @@ EPSLN_RTOL = 1e-12
 _BLOCKS = 256
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _line_fit(o1, o2, o3, z0, z1, z2, z3):
     """Least-squares line z = a + b x through (0, z0), (o1, z1), (o2, z2), (o3, z3).
 
@@ -37,7 +40,7 @@ def _line_fit(o1, o2, o3, z0, z1, z2, z3):
     return a, b, r0 * r0 + r1 * r1 + r2 * r2 + r3 * r3
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _combine(pe, volf, wd, eps, cnt):
     """Akima's weighted mean: weights 1/(VOLF DISF); estimates with VOLF <= EPSLN have infinite
     weight, and then the result is the plain mean of those alone."""
@@ -58,7 +61,7 @@ def _combine(pe, volf, wd, eps, cnt):
     return swp / sw
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _first(zl, z00, off, g, pe, volf, wd, eps, cnt):
     """Append the primary estimate of one 1-D stencil (values ``zl[3]``); store its line fit."""
     pe[cnt] = g[0] * (zl[0] - z00) + g[1] * (zl[1] - z00) + g[2] * (zl[2] - z00)
@@ -69,11 +72,17 @@ def _first(zl, z00, off, g, pe, volf, wd, eps, cnt):
     return aa, bb
 
 
-@numba.njit(parallel=True, cache=True)
+@numba.njit(parallel=True, cache=True, error_model="numpy")
 def rg_pdrv(ze, nx, ny, xidx, xoff, xg, yidx, yoff, yg, zx, zy, zxy):
-    """Estimates ``zx, zy, zxy[nx, ny]`` at the real grid nodes (akima.md 2.3(a), RGPD3P)."""
+    """Estimates ``zx, zy, zxy[nx, ny]`` at the real grid nodes (akima.md 2.3(a), RGPD3P).
+
+    For zxy each of the 16 (x-stencil, y-stencil) combinations needs sums over its 3 x 3 inner
+    points; they are assembled from per-row sums over each y-stencil (rows i-3 .. i+3), with
+    values taken relative to z00 so that the expanded residual sum keeps its accuracy.
+    """
     nn = nx * ny
     nb = min(nn, _BLOCKS)
+    n0x = ze.shape[0]
     for blk in numba.prange(nb):
         pe = np.empty(16)
         volf = np.empty(16)
@@ -85,7 +94,11 @@ def rg_pdrv(ze, nx, ny, xidx, xoff, xg, yidx, yoff, yg, zx, zy, zxy):
         bx = np.empty(4)
         ay = np.empty(4)
         by = np.empty(4)
-        zq = np.empty((3, 3))
+        # per y-stencil t and row offset o = -3..3 (index o + 3): sums over the stencil's 3 points
+        s_z = np.empty((4, 7))    # sum (z - z00)
+        s_yz = np.empty((4, 7))   # sum y_q (z - z00)
+        s_zz = np.empty((4, 7))   # sum (z - z00)^2
+        s_gz = np.empty((4, 7))   # sum g_q (z - z(row, j)): y-primary estimate along that row
         for node in range(blk * nn // nb, (blk + 1) * nn // nb):
             i = node // ny
             j = node - i * ny
@@ -107,49 +120,90 @@ def rg_pdrv(ze, nx, ny, xidx, xoff, xg, yidx, yoff, yg, zx, zy, zxy):
                     cnt += 1
             zy[i, j] = _combine(pe, volf, wd, eps, cnt)
             # zxy: the 16 combinations of an x- and a y-stencil (4 x 4 points each)
+            for t in range(4):
+                if yidx[j, t, 0] < 0:
+                    continue
+                for o in range(-3, 4):
+                    r = i + o
+                    if o == 0 or r < 0 or r >= n0x:
+                        continue
+                    zrj = ze[r, j]
+                    a1 = 0.0
+                    a2 = 0.0
+                    a3 = 0.0
+                    a4 = 0.0
+                    for q in range(3):
+                        v = ze[r, yidx[j, t, q]]
+                        d = v - z00
+                        a1 += d
+                        a2 += yoff[j, t, q] * d
+                        a3 += d * d
+                        a4 += yg[j, t, q] * (v - zrj)
+                    s_z[t, o + 3] = a1
+                    s_yz[t, o + 3] = a2
+                    s_zz[t, o + 3] = a3
+                    s_gz[t, o + 3] = a4
             cnt = 0
             for s in range(4):
                 if xidx[i, s, 0] < 0:
                     continue
                 xo = xoff[i, s]
-                sx = xo[0] + xo[1] + xo[2]
-                sxx = xo[0] * xo[0] + xo[1] * xo[1] + xo[2] * xo[2]
+                gx = xg[i, s]
+                x1 = xo[0] + xo[1] + xo[2]
+                x2 = xo[0] * xo[0] + xo[1] * xo[1] + xo[2] * xo[2]
                 for t in range(4):
                     if yidx[j, t, 0] < 0:
                         continue
                     yo = yoff[j, t]
-                    sy = yo[0] + yo[1] + yo[2]
-                    syy = yo[0] * yo[0] + yo[1] * yo[1] + yo[2] * yo[2]
+                    y1 = yo[0] + yo[1] + yo[2]
+                    y2 = yo[0] * yo[0] + yo[1] * yo[1] + yo[2] * yo[2]
+                    # y-primary estimate at the node itself, for the mixed difference
+                    g0 = yg[j, t, 0] * (zc[t, 0] - z00) + yg[j, t, 1] * (zc[t, 1] - z00) \
+                        + yg[j, t, 2] * (zc[t, 2] - z00)
                     est = 0.0
+                    sz = 0.0
+                    sxz = 0.0
+                    syz = 0.0
                     sxyz = 0.0
-                    szz = z00 * z00
+                    szz = 0.0
                     for p in range(3):
-                        ip = xidx[i, s, p]
-                        szz += zr[s, p] * zr[s, p] + zc[t, p] * zc[t, p]
-                        for q in range(3):
-                            v = ze[ip, yidx[j, t, q]]
-                            zq[p, q] = v
-                            est += xg[i, s, p] * yg[j, t, q] * (v - zr[s, p] - zc[t, q] + z00)
-                            sxyz += xo[p] * yo[q] * v
-                            szz += v * v
+                        k = xidx[i, s, p] - i + 3
+                        est += gx[p] * (s_gz[t, k] - g0)
+                        sz += s_z[t, k]
+                        sxz += xo[p] * s_z[t, k]
+                        syz += s_yz[t, k]
+                        sxyz += xo[p] * s_yz[t, k]
+                        szz += s_zz[t, k]
                     # plane from the 1-D line fits, then the least-squares xy coefficient
-                    b00 = 0.5 * (ax[s] + ay[t])
+                    c0 = 0.5 * (ax[s] + ay[t]) - z00
                     b10 = bx[s]
                     b01 = by[t]
-                    b11 = (sxyz - b00 * sx * sy - b10 * sxx * sy - b01 * sx * syy) / (sxx * syy)
-                    r = z00 - b00
-                    vf = r * r
+                    b11 = (sxyz - c0 * x1 * y1 - b10 * x2 * y1 - b01 * x1 * y2) / (x2 * y2)
+                    # residuals: the 7 points on the node's row and column directly ...
+                    vf = c0 * c0
+                    zsum = sz
+                    zsq = szz
                     for p in range(3):
-                        r = zr[s, p] - b00 - b10 * xo[p]
-                        vf += r * r
-                        r = zc[t, p] - b00 - b01 * yo[p]
-                        vf += r * r
-                        for q in range(3):
-                            r = zq[p, q] - b00 - b10 * xo[p] - b01 * yo[q] - b11 * xo[p] * yo[q]
-                            vf += r * r
+                        e = zr[s, p] - z00
+                        rr = e - c0 - b10 * xo[p]
+                        vf += rr * rr
+                        zsum += e
+                        zsq += e * e
+                        e = zc[t, p] - z00
+                        rr = e - c0 - b01 * yo[p]
+                        vf += rr * rr
+                        zsum += e
+                        zsq += e * e
+                    # ... and the 9 inner points from their sums
+                    vin = szz - 2.0 * (c0 * sz + b10 * sxz + b01 * syz + b11 * sxyz)
+                    for q in range(3):
+                        al = c0 + b01 * yo[q]
+                        be = b10 + b11 * yo[q]
+                        vin += 3.0 * al * al + 2.0 * al * be * x1 + be * be * x2
                     pe[cnt] = est
-                    volf[cnt] = vf
-                    wd[cnt] = sxx * syy
-                    eps[cnt] = EPSLN_RTOL * szz
+                    volf[cnt] = vf + vin
+                    wd[cnt] = x2 * y2
+                    # sum of z^2 over the 16 points, from the shifted sums
+                    eps[cnt] = EPSLN_RTOL * (zsq + 2.0 * z00 * zsum + 16.0 * z00 * z00)
                     cnt += 1
             zxy[i, j] = _combine(pe, volf, wd, eps, cnt)

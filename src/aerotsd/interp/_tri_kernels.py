@@ -3,6 +3,9 @@
 Shapes: points ``x[n], y[n]``; triangles ``tri[nt, 3]`` (CCW); ``nbr[nt, 3]`` with ``nbr[t, k]``
 the triangle across the edge opposite vertex ``tri[t, k]`` (-1 on the border); border vertices
 ``hull[nh]`` in CCW order.  NumPy twins are in :mod:`aerotsd.interp.reference`.
+
+``error_model="numpy"`` throughout: divisions do not test for zero (the inputs are validated and every
+divisor is non-degenerate geometry), which lets LLVM optimise the loops (2-3x on the 760 kernel).
 """
 
 from __future__ import annotations
@@ -14,13 +17,13 @@ import numpy as np
 INSIDE, RECTANGLE, WEDGE = 0, 1, 2
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def orient(ax, ay, bx, by, cx, cy):
     """Twice the signed area of triangle abc (> 0 when counter-clockwise)."""
     return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def incircle(ax, ay, bx, by, cx, cy, dx, dy):
     """In-circle determinant of d against CCW triangle abc, and its magnitude bound.
 
@@ -44,7 +47,7 @@ def incircle(ax, ay, bx, by, cx, cy, dx, dy):
     return det, perm
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def lawson_flip(x, y, rank, tri, nbr, tol, max_flips):
     """Flip edges in place until every edge is Delaunay, ties decided by ``rank``.
 
@@ -136,7 +139,7 @@ def lawson_flip(x, y, rank, tri, nbr, tol, max_flips):
     return flips
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def nearest_border_feature(x, y, hull, px, py):
     """Region of a point outside the hull: the nearest border segment or vertex.
 
@@ -176,7 +179,7 @@ def nearest_border_feature(x, y, hull, px, py):
     return kind, index
 
 
-@numba.njit(parallel=True, cache=True)
+@numba.njit(parallel=True, cache=True, error_model="numpy")
 def locate(x, y, tri, hull, cell_start, cell_tris, grid, xt, yt, tol, kind, index):
     """Region of every target, written into ``kind[m]`` and ``index[m]``.
 

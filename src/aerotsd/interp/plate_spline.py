@@ -42,7 +42,7 @@ __all__ = ["infinite_plate_spline", "InfinitePlateSpline"]
 _RHS_ENTRIES = 25_000_000
 
 
-@numba.njit(parallel=True, cache=True)
+@numba.njit(parallel=True, cache=True, error_model="numpy")
 def plate_kernel(xs, ys, xt, yt, k, kx):
     """Kernel ``k[m, n] = r^2 ln r^2`` and its x-derivative ``kx[m, n] = 2 dx (ln r^2 + 1)``
     between targets ``xt, yt[m]`` and nodes ``xs, ys[n]`` (both vanish at r = 0)."""
