@@ -32,14 +32,17 @@ def test_surface_edges_are_faces():
 
 def test_metrics_and_discrete_gcl():
     g = _grid()
-    # on the trapezoid: J = 1/c(y), xi_y = -(x_le' + xi c')/c exactly
-    j = 2
+    # on the chord: the plain shear, J = 1/c(y), xi_y = -(x_le' + xi c')/c exactly
+    j, i = 2, g.i_le + 3
     c = 1 - 0.4 * g.y[j]
-    assert g.J_n[j] == pytest.approx(1 / c, rel=1e-14)
-    assert g.xiy_n[3, j] == pytest.approx(-(0.6 - 0.4 * g.xi[3]) / c, rel=1e-12)
-    # discrete GCL: d(xi_y/J)/dxi + d(1/J)/deta = 0 cell by cell (metric derivatives from faces)
-    gcl = np.diff(g.xiy_x / g.J_n[None, :], axis=0) / g.dxi[:, None] + (np.diff(1 / g.J_f) / g.dy)[None, :]
+    assert g.J_n[i, j] == pytest.approx(1 / c, rel=1e-12)
+    assert g.xiy_n[i, j] == pytest.approx(-(0.6 - 0.4 * g.xi[i]) / c, rel=1e-12)
+    # discrete GCL: d(xi_y/J)/dxi + d(1/J)/deta = 0 in every cell, on and off the chord
+    gcl = np.diff(g.xiy_x / g.J_x, axis=0) / g.dxi[:, None] + np.diff(1 / g.J_y, axis=1) / g.dy[None, :]
     assert np.abs(gcl).max() < 1e-12
+    # modified shear: far downstream the xi spacing is the root-chord spacing (grid lines do not fan
+    # out behind a tapered wing): x_xi -> 1 within exp(-d/L)
+    assert abs(1 / g.J_n[-1, 0] - 1) < 1e-2 and abs(1 / g.J_n[-1, g.j_tip - 1] - 1) < 1e-2
     # smooth beyond the tip: chord stays positive and the slope decays
     assert (g.b_n > 0).all() and abs(g.db_f[-1]) < abs(g.db_f[g.j_tip])
 

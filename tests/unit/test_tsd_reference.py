@@ -136,7 +136,7 @@ def test_each_sweep(grid, mach, time, faces):
 
     w = b.copy()
     K.xi_sweep(w, sv.Px, sv.Mx, sv.sx0, sv.sx1, g.dxi, g.J_n, sfac, c.B * ct0_dt)
-    assert rel(w, solve(Lx, s * b)) <= RTOL
+    assert rel(w, solve(Lx, b)) <= RTOL
     w = b.copy()
     K.eta_sweep(w, sv.Qy, sv.sy0, sv.sy1, g.dy, g.J_n, sfac)
     assert rel(w, solve(Ly, b)) <= RTOL

@@ -1,10 +1,14 @@
 """Sheared (swept, tapered) TSD grid of one block, in block coordinates nondimensional by c_r.
 
-Mapping (naming grammar in `README.md`)::
+Mapping (naming grammar in `README.md`), a "modified" shearing (notes §2.3)::
 
-    x = a(y) + b(y) xi,   eta = y,   zeta = z
+    x = a(y) + xi + (b(y) - 1) S(xi),   eta = y,   zeta = z
+    S(xi) = xi on the chord [0, 1], S' = exp(-d / L_s) at a distance d outside it
     a = x_le(y), b = c(y) on the surface; smooth exponential blend beyond the tip
-    J = xi_x = 1 / b(y),  xi_y = -(a'(y) + xi b'(y)) / b(y)
+    J = xi_x = 1 / x_xi = 1 / (1 + (b - 1) S'),  xi_y = -x_eta / x_xi = -(a' + b' S) J
+
+On the chord this is the plain shear x = a + b xi; ahead and behind, the xi spacing relaxes
+to the root-chord spacing, so a tapered wing's grid lines do not fan out far downstream.
 
 Faces are primary: the leading edge (xi = 0), trailing edge (xi = 1), tip (y = s), root
 (y = 0) and mean plane (z = 0) are faces, so every surface boundary lies midway between nodes.
@@ -44,6 +48,7 @@ class GridSpec:
     stretch_z: float = 1.15
     quasi_2d: bool = False           # spanwise-uniform: surface over the whole span, no tip
     tip_blend: float | None = None   # blend length beyond the tip (root chords); None: tip chord
+    shear_length: float = 1.0        # decay of the shear ahead of / behind the chord (chords)
 
     def check(self) -> None:
         """Raise GridError naming the field for a grid too small for the stencil."""
@@ -60,6 +65,8 @@ class GridSpec:
             r = getattr(self, name)
             if not 1.0 <= r <= 1.5:
                 raise GridError(name, f"must lie in [1, 1.5] (larger ratios reflect waves), got {r}")
+        if not self.shear_length > 0:
+            raise GridError("shear_length", f"must be > 0, got {self.shear_length}")
         if self.dz0 * 2 >= self.z_far:
             raise GridError("dz0", "first cell height must be well below z_far")
 
@@ -87,6 +94,7 @@ class ShearedGrid:
     j_tip: int         # number of span nodes on the surface
     kc: int            # index of the mean-plane face (nodes kc-1 below, kc above)
     surf: np.ndarray = field(repr=False)  # [ni, nj] int8: OPEN, WING or WAKE
+    shear_length: float = 1.0             # L_s: decay length of the shear outside the chord (xi units)
 
     # derived in __post_init__
     def __post_init__(self):
@@ -100,15 +108,23 @@ class ShearedGrid:
         self.xi_p = _pad(self.xi, self.xi_f)
         self.y_p = _pad(self.y, self.y_f)
         self.z_p = _pad(self.z, self.z_f)
-        # metric derivatives at nodes from face values: discrete GCL d(xi_y/J)/dxi + d(1/J)/deta = 0
+        # metric derivatives at nodes from face values, and the node value of S' as the cell mean
+        # of S: together they give the discrete GCL d(xi_y/J)/dxi + d(1/J)/deta = 0 exactly
         self.da_n = np.diff(self.a_f) / self.dy
         self.db_n = np.diff(self.b_f) / self.dy
-        self.J_n = 1.0 / self.b_n
-        self.J_f = 1.0 / self.b_f
-        # xi_y at x-faces [ni+1, nj], at nodes [ni, nj], at y-faces [ni, nj+1]
-        self.xiy_x = -(self.da_n[None, :] + self.xi_f[:, None] * self.db_n[None, :]) / self.b_n[None, :]
-        self.xiy_n = -(self.da_n[None, :] + self.xi[:, None] * self.db_n[None, :]) / self.b_n[None, :]
-        self.xiy_y = -(self.da_f[None, :] + self.xi[:, None] * self.db_f[None, :]) / self.b_f[None, :]
+        S_f = shear_S(self.xi_f, self.shear_length)
+        S_n = shear_S(self.xi, self.shear_length)
+        dS_n = np.diff(S_f) / self.dxi                       # [ni]
+        dS_f = shear_dS(self.xi_f, self.shear_length)        # [ni+1]
+        self.S_n = S_n
+        # x_xi and J at nodes [ni, nj], xi faces [ni+1, nj], eta faces [ni, nj+1]
+        self.J_n = 1.0 / (1.0 + (self.b_n[None, :] - 1.0) * dS_n[:, None])
+        self.J_x = 1.0 / (1.0 + (self.b_n[None, :] - 1.0) * dS_f[:, None])
+        self.J_y = 1.0 / (1.0 + (self.b_f[None, :] - 1.0) * dS_n[:, None])
+        # xi_y = -x_eta J at x-faces [ni+1, nj], at nodes [ni, nj], at y-faces [ni, nj+1]
+        self.xiy_x = -(self.da_n[None, :] + S_f[:, None] * self.db_n[None, :]) * self.J_x
+        self.xiy_n = -(self.da_n[None, :] + S_n[:, None] * self.db_n[None, :]) * self.J_n
+        self.xiy_y = -(self.da_f[None, :] + S_n[:, None] * self.db_f[None, :]) * self.J_y
 
     @property
     def shape(self) -> tuple[int, int, int]:
@@ -118,13 +134,32 @@ class ShearedGrid:
     def n_nodes(self) -> int:
         return self.ni * self.nj * self.nk
 
+    def x_at(self, xi: np.ndarray) -> np.ndarray:
+        """Physical x [len(xi), nj] of points at given xi on the span node lines."""
+        S = shear_S(np.asarray(xi, float), self.shear_length)
+        return self.a_n[None, :] + np.asarray(xi, float)[:, None] + (self.b_n[None, :] - 1.0) * S[:, None]
+
     def x_nodes(self) -> np.ndarray:
         """Physical x of the nodes [ni, nj] (the same for every k)."""
-        return self.a_n[None, :] + self.b_n[None, :] * self.xi[:, None]
+        return self.x_at(self.xi)
 
     def x_faces(self) -> np.ndarray:
         """Physical x of the xi faces [ni+1, nj]."""
-        return self.a_n[None, :] + self.b_n[None, :] * self.xi_f[:, None]
+        return self.x_at(self.xi_f)
+
+
+def shear_S(xi: np.ndarray, L: float) -> np.ndarray:
+    """S(xi): xi on [0, 1]; outside, S' decays as exp(-d/L) (value and slope continuous)."""
+    xi = np.asarray(xi, float)
+    up = np.minimum(xi, 0.0)
+    down = np.maximum(xi - 1.0, 0.0)
+    return (np.clip(xi, 0.0, 1.0) - L * (1.0 - np.exp(up / L)) + L * (1.0 - np.exp(-down / L)))
+
+
+def shear_dS(xi: np.ndarray, L: float) -> np.ndarray:
+    """S'(xi)."""
+    xi = np.asarray(xi, float)
+    return np.exp(np.minimum(xi, 0.0) / L) * np.exp(-np.maximum(xi - 1.0, 0.0) / L)
 
 
 def _pad(nodes: np.ndarray, faces: np.ndarray) -> np.ndarray:
@@ -196,4 +231,4 @@ def build_sheared_grid(spec: GridSpec, x_le, chord, dx_le, dchord, semispan: flo
     surf[i_te + 1 :, :j_tip] = WAKE
     return ShearedGrid(xi_f=xi_f, y_f=y_f, z_f=z_f, a_f=a_f, b_f=b_f, da_f=da_f, db_f=db_f,
                        a_n=a_n, b_n=b_n, semispan=s, i_le=i_le, i_te=i_te, j_tip=j_tip, kc=kc,
-                       surf=surf)
+                       surf=surf, shear_length=spec.shear_length)

@@ -6,8 +6,8 @@ Shapes: sources ``x[n], y[n], z[n]``; neighbour lists ``nbr[n, ncp]``; derivativ
 (source indices, -1 unused) and ``w[m, 3, 6]`` on (z, zx, zy, zxx, zxy, zyy) at those sources.
 NumPy twins are in :mod:`aerotsd.interp.reference`.
 
-``error_model="numpy"`` throughout: divisions do not test for zero (the inputs are validated and every
-divisor is non-degenerate geometry), which lets LLVM optimise the loops (2-3x on the 760 kernel).
+``error_model="numpy"`` throughout: divisions do not test for zero (the inputs are validated and
+every divisor is non-degenerate geometry), which lets LLVM optimise the loops (2-3x on 760).
 """
 
 from __future__ import annotations

@@ -7,8 +7,8 @@ derivative weights ``g[n, 4, 3] = c_k / x_k`` of the Lagrange cubic (primary est
 ``sum_k g_k (z_k - z_i)``); outputs ``zx, zy, zxy[nx, ny]``.
 The NumPy twin is :func:`aerotsd.interp.reference.rg_pdrv`.
 
-``error_model="numpy"`` throughout: divisions do not test for zero (the inputs are validated and every
-divisor is non-degenerate geometry), which lets LLVM optimise the loops (2-3x on the 760 kernel).
+``error_model="numpy"`` throughout: divisions do not test for zero (the inputs are validated and
+every divisor is non-degenerate geometry), which lets LLVM optimise the loops (2-3x on 760).
 """
 
 from __future__ import annotations

@@ -4,8 +4,8 @@ Shapes: points ``x[n], y[n]``; triangles ``tri[nt, 3]`` (CCW); ``nbr[nt, 3]`` wi
 the triangle across the edge opposite vertex ``tri[t, k]`` (-1 on the border); border vertices
 ``hull[nh]`` in CCW order.  NumPy twins are in :mod:`aerotsd.interp.reference`.
 
-``error_model="numpy"`` throughout: divisions do not test for zero (the inputs are validated and every
-divisor is non-degenerate geometry), which lets LLVM optimise the loops (2-3x on the 760 kernel).
+``error_model="numpy"`` throughout: divisions do not test for zero (the inputs are validated and
+every divisor is non-degenerate geometry), which lets LLVM optimise the loops (2-3x on 760).
 """
 
 from __future__ import annotations

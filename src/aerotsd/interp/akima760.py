@@ -26,7 +26,13 @@ import numpy as np
 import scipy.sparse as sp
 
 from ._akima760_kernels import rg_pdrv
-from .validation import InterpolationInputError, as_vector, check_finite, target_points
+from .validation import (
+    InterpolationInputError,
+    as_vector,
+    check_finite,
+    kernel_ready,
+    target_points,
+)
 
 __all__ = ["akima760", "Akima760Operator", "GridAxis"]
 
@@ -159,7 +165,7 @@ class Akima760Operator:
                 f"zd[i, j] = z(xd[i], yd[j]); got {z.shape}"
             )
         check_finite("zd", z)
-        return np.ascontiguousarray(z)
+        return kernel_ready(z)
 
     def _extended(self, z: np.ndarray) -> np.ndarray:
         """Data on the grid supplemented to at least 4 lines per direction (akima.md 2.3(a))."""
@@ -168,7 +174,7 @@ class Akima760Operator:
             z = np.vstack((z, ax.supplement @ z))
         if ay.supplement.shape[0]:
             z = np.hstack((z, z @ ay.supplement.T))
-        return np.ascontiguousarray(z)
+        return kernel_ready(z)
 
     def derivatives(self, zd) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Akima's estimates ``(zx, zy, zxy)``, each of shape (nx, ny), at the grid nodes."""

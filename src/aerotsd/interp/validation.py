@@ -19,6 +19,16 @@ class InterpolationInputError(ValueError):
     """Invalid input to an interpolator; the message names the argument and what is allowed."""
 
 
+def kernel_ready(v: np.ndarray) -> np.ndarray:
+    """``v`` as a C-contiguous, writable array (a copy only if needed).
+
+    The numba kernels then see one array type per argument and compile once (strided or
+    read-only inputs would each add a compiled specialisation)."""
+    if v.flags.c_contiguous and v.flags.writeable:
+        return v
+    return np.array(v, order="C")
+
+
 def as_vector(name: str, a, *, min_size: int = 1) -> np.ndarray:
     """Return ``a`` as a finite 1-D float64 array of at least ``min_size`` entries."""
     try:
@@ -32,7 +42,7 @@ def as_vector(name: str, a, *, min_size: int = 1) -> np.ndarray:
             f"{name}: needs at least {min_size} values for this method, got {v.size}"
         )
     check_finite(name, v)
-    return v
+    return kernel_ready(v)
 
 
 def check_finite(name: str, v: np.ndarray) -> None:
@@ -102,7 +112,7 @@ def target_points(xname: str, yname: str, xi, yi):
         )
     check_finite(xname, xa)
     check_finite(yname, ya)
-    return xa.ravel(), ya.ravel(), xa.shape
+    return kernel_ready(xa.ravel()), kernel_ready(ya.ravel()), xa.shape
 
 
 def data_values(name: str, z, n: int, *, allow_columns: bool = False) -> np.ndarray:
@@ -116,4 +126,4 @@ def data_values(name: str, z, n: int, *, allow_columns: bool = False) -> np.ndar
         allowed = f"({n},)" + (f" or ({n}, k)" if allow_columns else "")
         raise InterpolationInputError(f"{name}: must have shape {allowed}, got {v.shape}")
     check_finite(name, v)
-    return v
+    return kernel_ready(v)

@@ -58,7 +58,7 @@ def time_derivatives(phi_p, h1, h2, h3, ct, ctt, dt, phit_p, phitt_p):
 
 
 @nb.njit(**_JIT)
-def x_fluxes(phi_p, phit_p, xi_p, y_p, J_n, xiy_x, E, F, G, H, B, mach, kind0, kind1, ct0_dt,
+def x_fluxes(phi_p, phit_p, xi_p, y_p, J_x, xiy_x, E, F, G, H, B, mach, kind0, kind1, ct0_dt,
              Fx, Px, Mx, sx0, sx1):
     """Engquist-Osher xi-fluxes (with the -B phi_t part) and their Jacobian coefficients.
 
@@ -66,7 +66,7 @@ def x_fluxes(phi_p, phit_p, xi_p, y_p, J_n, xiy_x, E, F, G, H, B, mach, kind0, k
     stream is preserved where the metrics vary): F_f = g_f(u_f) - gm_f(u_f) + gm_f(u_{f-1}),
     gm_f(v) = c2_f (max(v, u*_f) - u*_f)^2 the supersonic part, u*_f = -c1_f / (2 c2_f).
     Upstream of face 0: the free stream (u = 0) for supersonic inflow; otherwise u_0 itself.
-    Out: Fx[ni+1, nj, nk]; Px[f] = max(a_f(u_f), 0)/h_f (0 on boundary faces);
+    J_x[ni+1, nj]: J at the xi faces. Out: Fx[ni+1, nj, nk]; Px[f] = max(a_f(u_f), 0)/h_f (0 on boundary faces);
     Mx[f] = min(a_{f+1}(u_f), 0)/h_f, the carried part of face f+1 (Mx[ni] = 0);
     sx0, sx1[nj, nk] derivative of the boundary-face flux by its interior node.
     """
@@ -75,12 +75,12 @@ def x_fluxes(phi_p, phit_p, xi_p, y_p, J_n, xiy_x, E, F, G, H, B, mach, kind0, k
     nk = phi_p.shape[2] - 2
     sub = mach < 1.0
     for j in prange(nj):
-        J = J_n[j]
         uprev = np.zeros(nk)
         rdy = 1.0 / (y_p[j + 2] - y_p[j])
         hprev = 1.0
         for f in range(ni + 1):
             h = xi_p[f + 1] - xi_p[f]
+            J = J_x[f, j]
             xy = xiy_x[f, j]
             c2 = F * J * J + (G + H) * xy * xy
             for k in range(nk):
@@ -137,10 +137,10 @@ def x_fluxes(phi_p, phit_p, xi_p, y_p, J_n, xiy_x, E, F, G, H, B, mach, kind0, k
 
 
 @nb.njit(**_JIT)
-def y_fluxes(phi_p, phit_p, xi_p, y_p, J_f, xiy_y, H, mach, kind0, kind1, ct0_dt, Fy, Qy, sy0, sy1):
+def y_fluxes(phi_p, phit_p, xi_p, y_p, J_y, xiy_y, H, mach, kind0, kind1, ct0_dt, Fy, Qy, sy0, sy1):
     """Spanwise fluxes F2^ = phi_y (1 + H phi_x)/J at eta faces, and Jacobian coefficients.
 
-    Out: Fy[ni, nj+1, nk]; Qy[ni, nj+1, nk] = (1 + H phi_x)/(J h); sy0, sy1[ni, nk].
+    J_y[ni, nj+1]: J at the eta faces. Out: Fy[ni, nj+1, nk]; Qy[ni, nj+1, nk] = (1 + H phi_x)/(J h); sy0, sy1[ni, nk].
     phi_xi at a face is the mean of the central differences at its two nodes.
     """
     ni = phi_p.shape[0] - 2
@@ -150,7 +150,7 @@ def y_fluxes(phi_p, phit_p, xi_p, y_p, J_f, xiy_y, H, mach, kind0, kind1, ct0_dt
         rdx = 1.0 / (xi_p[i + 2] - xi_p[i])
         for g in range(nj + 1):
             h = y_p[g + 1] - y_p[g]
-            J = J_f[g]
+            J = J_y[i, g]
             xy = xiy_y[i, g]
             for k in range(nk):
                 pL = phi_p[i + 1, g, k + 1]
@@ -215,7 +215,7 @@ def residual(phi_p, phit_p, phitt_p, Fx, Fy, xi_p, z_p, dxi, dy, dz, J_n, A, mac
     for i in prange(ni):
         rdx = 1.0 / (xi_p[i + 2] - xi_p[i])
         for j in range(nj):
-            J = J_n[j]
+            J = J_n[i, j]
             sij = surf[i, j]
             gij = gam[i, j]
             wu = wup[i, j]
@@ -237,7 +237,7 @@ def residual(phi_p, phit_p, phitt_p, Fx, Fy, xi_p, z_p, dxi, dy, dz, J_n, A, mac
 
 @nb.njit(**_JIT)
 def xi_sweep(rhs, Px, Mx, sx0, sx1, dxi, J_n, sfac, Bt):
-    """Solve L_xi x = rhs along every xi line, in place (rhs[ni, nj, nk] -> x).
+    """Solve L_xi x = rhs along every xi line, in place (rhs[ni, nj, nk] -> x; rhs already s R).
 
     L_xi = I - s (d/dxi)(EO Jacobian - B phi_t part), s = J sfac; bands i-2 .. i+1 (notes §4.2):
     dF_f = Px[f] (d_f - d_{f-1}) + Mx[f-1] (d_{f-1} - d_{f-2}) - B ct0/dt (phi_t face weights);
@@ -245,10 +245,10 @@ def xi_sweep(rhs, Px, Mx, sx0, sx1, dxi, J_n, sfac, Bt):
     """
     ni, nj, nk = rhs.shape
     for j in prange(nj):
-        s = J_n[j] * sfac
         d = np.empty((ni, nk))
         c = np.empty((ni, nk))
         for i in range(ni):
+            s = J_n[i, j] * sfac
             sd = s / dxi[i]
             for k in range(nk):
                 # right face i+1, left face i
@@ -271,7 +271,7 @@ def xi_sweep(rhs, Px, Mx, sx0, sx1, dxi, J_n, sfac, Bt):
                     b1 = 0.0
                     b2 = 0.0
                 dg = 1.0 - sd * dd
-                r = s * rhs[i, j, k]
+                r = rhs[i, j, k]
                 if i >= 2:
                     fct = b2 / d[i - 2, k]
                     b1 -= fct * c[i - 2, k]
@@ -298,7 +298,7 @@ def eta_sweep(rhs, Qy, sy0, sy1, dy, J_n, sfac):
         d = np.empty((nj, nk))
         c = np.empty((nj, nk))
         for j in range(nj):
-            sd = J_n[j] * sfac / dy[j]
+            sd = J_n[i, j] * sfac / dy[j]
             for k in range(nk):
                 qr = Qy[i, j + 1, k]
                 ql = Qy[i, j, k]
@@ -338,12 +338,12 @@ def zeta_sweep(rhs, z_p, dz, J_n, sfac, kc, surf, gkap, mach, kz0, kz1, ct0_dt):
     al2 = -l1 / (l2 - l1)      # phi(0-) = al1 phi_kc-1 + al2 phi_kc-2
     al1 = 1.0 - al2
     for j in prange(nj):
-        J = J_n[j]
-        s = J * sfac
         d = np.empty(nk)
         c = np.empty(nk)
         dgam = 0.0
         for i in range(ni):
+            J = J_n[i, j]
+            s = J * sfac
             sij = surf[i, j]
             if sij == WAKE:
                 dgam *= gkap[i, j]
@@ -388,6 +388,17 @@ def zeta_sweep(rhs, z_p, dz, J_n, sfac, kc, surf, gkap, mach, kz0, kz1, ct0_dt):
                         - al1 * rhs[i, j, kc - 1] - al2 * rhs[i, j, kc - 2])
             elif sij == OPEN:
                 dgam = 0.0
+
+
+@nb.njit(**_JIT)
+def scaled_copy(R, J_n, sfac, out):
+    """out = s R with s = J sfac at every node (the right-hand side of the AF step)."""
+    ni, nj, nk = R.shape
+    for i in prange(ni):
+        for j in range(nj):
+            s = J_n[i, j] * sfac
+            for k in range(nk):
+                out[i, j, k] = s * R[i, j, k]
 
 
 @nb.njit(**_JIT)

@@ -56,7 +56,7 @@ def _phi_x_pair(up: np.ndarray, lo: np.ndarray, grid: ShearedGrid):
     mean = 0.5 * (fu[le, js] + fl[le, js])
     fu[le, js] = mean
     fl[le, js] = mean
-    scale = grid.J_n[None, :] / grid.dxi[:, None]
+    scale = grid.J_n / grid.dxi[:, None]
     return np.diff(fu, axis=0) * scale, np.diff(fl, axis=0) * scale
 
 

@@ -131,7 +131,7 @@ def _x_faces(solver, p, phit, ct0_dt):
     u = np.diff(p[:, 1:-1, 1:-1], axis=0) / h                           # phi_xi at faces
     pe_n = (p[:, 2:, 1:-1] - p[:, :-2, 1:-1]) / (g.y_p[2:] - g.y_p[:-2])[None, :, None]
     pe = 0.5 * (pe_n[:-1] + pe_n[1:])                                   # phi_eta at faces
-    J = g.J_n[None, :, None]
+    J = g.J_x[:, :, None]
     xy = g.xiy_x[:, :, None]
     px, py = J * u, xy * u + pe                                         # phi_x, phi_y
     # F1^ = f1 + (xi_y/J) f2 (notes §2.2) and a = dF1^/dphi_xi at fixed phi_eta
@@ -183,7 +183,7 @@ def _y_faces(solver, p, phit, ct0_dt):
     pe = np.diff(p[1:-1, :, 1:-1], axis=1) / h
     pxi_n = (p[2:, :, 1:-1] - p[:-2, :, 1:-1]) / (g.xi_p[2:] - g.xi_p[:-2])[:, None, None]
     pxi = 0.5 * (pxi_n[:, :-1] + pxi_n[:, 1:])
-    J = g.J_f[None, :, None]
+    J = g.J_y[:, :, None]
     xy = g.xiy_y[:, :, None]
     a2 = (1.0 + c.H * J * pxi) / J
     Fy = (xy * pxi + pe) * a2
@@ -193,7 +193,7 @@ def _y_faces(solver, p, phit, ct0_dt):
              (nj, nj, -1.0, kinds[3], lambda q, gg: q * (gg - 1.0)))
     s_out = []
     for f, n, sign, kind, dflux in sides:
-        Jb = g.J_f[f]
+        Jb = g.J_y[:, f][:, None]
         if kind == FARFIELD:
             Fy[:, f] = sign * c.mach * (phit[1:-1, n, 1:-1] + Jb * pxi_n[:, n]) / Jb
             s_out.append(np.full((g.ni, g.nk), sign * c.mach * ct0_dt / Jb))
@@ -216,7 +216,7 @@ def _z_faces(solver, p, phit, gam):
     g, c = solver.grid, solver.c
     kinds = _kinds(solver)
     kc, nk = g.kc, g.nk
-    J = g.J_n[None, :, None]
+    J = g.J_n[:, :, None]
     hz = np.diff(g.z_p)[None, None, :]
     Fz = np.diff(p[1:-1, 1:-1, :], axis=2) / (hz * J)                   # [ni, nj, nk+1]
     px_n = (p[2:, 1:-1, 1:-1] - p[:-2, 1:-1, 1:-1]) / (g.xi_p[2:] - g.xi_p[:-2])[:, None, None] * J
@@ -249,7 +249,7 @@ def reference_residual(solver, dt, scheme, steady):
     Fx = _x_faces(solver, p, phit, ct0_dt)[0]
     Fy = _y_faces(solver, p, phit, ct0_dt)[0]
     Fbot, Ftop = _z_faces(solver, p, phit, gam)
-    J = g.J_n[None, :, None]
+    J = g.J_n[:, :, None]
     return (-(c.A / J) * phitt[1:-1, 1:-1, 1:-1]
             + np.diff(Fx, axis=0) / g.dxi[:, None, None]
             + np.diff(Fy, axis=1) / g.dy[None, :, None]
@@ -340,7 +340,7 @@ def reference_factors(solver, dt, scheme, steady=False, tau=None):
     Bt = c.B * ct0_dt * solver.bt_scale
     # s = J dt^2 / (A ctt0), with an optional pseudo-time term: 1/s = A ctt0/(J dt^2) + 1/(J tau)
     inv_sfac = c.A * scheme.ctt[0] / dt**2 + (0.0 if tau is None else 1.0 / tau)
-    s = (g.J_n / inv_sfac)[None, :, None] * np.ones(shape)
+    s = (g.J_n / inv_sfac)[:, :, None] * np.ones(shape)
     S = sp.diags(s.ravel())
     I = sp.identity(N, format="csr")
 
@@ -366,15 +366,15 @@ def reference_factors(solver, dt, scheme, steady=False, tau=None):
     # zeta: phi_zeta/J; wing cut faces are prescribed (no phi dependence)
     fsz = (ni, nj, nk + 1)
     hz = np.diff(g.z_p)
-    q = np.ones(fsz) / (hz[None, None, :] * g.J_n[None, :, None])
+    q = np.ones(fsz) / (hz[None, None, :] * g.J_n[:, :, None])
     q[:, :, kc] *= (g.surf != WING)
     q[:, :, [0, nk]] = 0.0
     dz_end = []
     for f, kind, sign in ((0, kinds[4], 1.0), (nk, kinds[5], -1.0)):
         if kind == FARFIELD:
-            dz_end.append(sign * c.mach * ct0_dt / g.J_n[None, :] * np.ones((ni, nj)))
+            dz_end.append(sign * c.mach * ct0_dt / g.J_n * np.ones((ni, nj)))
         else:
-            dz_end.append(sign * (1.0 - GAIN[kind]) / (hz[f] * g.J_n[None, :]) * np.ones((ni, nj)))
+            dz_end.append(sign * (1.0 - GAIN[kind]) / (hz[f] * g.J_n) * np.ones((ni, nj)))
     dH_right = q + _boundary_only(fsz, 2, 0, dz_end[0])
     dH_left = -q + _boundary_only(fsz, 2, nk, dz_end[1])
     Divz = _divergence(shape, 2, g.dz)
@@ -394,7 +394,7 @@ def reference_factors(solver, dt, scheme, steady=False, tau=None):
                       np.where((g.surf[i - 1] == WAKE)[:, None], Gam[i - 1], 0.0))
         Gam[i] = np.where((g.surf[i] == WAKE)[:, None], gkap[i][:, None] * up, 0.0)
     face_kc = np.ravel_multi_index((*np.indices((ni, nj)), np.full((ni, nj), kc)), fsz).ravel()
-    dF_dGam = sp.csr_matrix((np.where(g.surf == WAKE, -1.0 / (hz[kc] * g.J_n[None, :]), 0.0).ravel(),
+    dF_dGam = sp.csr_matrix((np.where(g.surf == WAKE, -1.0 / (hz[kc] * g.J_n), 0.0).ravel(),
                              (face_kc, np.arange(ni * nj))), shape=(int(np.prod(fsz)), ni * nj))
     Lz = I - S @ (Dz + Divz @ dF_dGam @ sp.csr_matrix(Gam.reshape(ni * nj, N)))
 
@@ -405,8 +405,8 @@ def reference_factored_solve(solver, R, dt, scheme, steady=False, tau=None, orde
     """dphi[ni, nj, nk] of the AF step, the factors solved in ``order`` on s R (notes §3.2).
 
     The default order is that of `BlockSolver.solve_factored` (zeta first):
-    L_eta^-1 L_xi^-1 L_zeta^-1 (s R), i.e. L_zeta L_xi L_eta dphi = s R (s depends on eta only,
-    so it commutes with L_xi and L_zeta). Factors from `reference_factors`, each solved over
+    L_eta^-1 L_xi^-1 L_zeta^-1 (s R), i.e. L_zeta L_xi L_eta dphi = s R (s = J dt^2/(A ctt0) per
+    node; J varies along xi off the chord, so s R is formed before the first factor). Factors from `reference_factors`, each solved over
     the whole grid by a sparse direct solve. ``tau``: pseudo-time term of the implicit operator,
     1/s = A ctt0/(J dt^2) + 1/(J tau).
     """

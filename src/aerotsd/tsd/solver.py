@@ -177,9 +177,9 @@ class BlockSolver:
                                self.phit_p, self.phitt_p)
         ct0_dt = scheme.ct[0] / dt
         kd = self.kind
-        K.x_fluxes(self.phi_p, self.phit_p, g.xi_p, g.y_p, g.J_n, g.xiy_x, c.E, c.F, c.G, c.H, c.B,
+        K.x_fluxes(self.phi_p, self.phit_p, g.xi_p, g.y_p, g.J_x, g.xiy_x, c.E, c.F, c.G, c.H, c.B,
                    c.mach, kd[0], kd[1], ct0_dt, self.Fx, self.Px, self.Mx, self.sx0, self.sx1)
-        K.y_fluxes(self.phi_p, self.phit_p, g.xi_p, g.y_p, g.J_f, g.xiy_y, c.H, c.mach, kd[2], kd[3],
+        K.y_fluxes(self.phi_p, self.phit_p, g.xi_p, g.y_p, g.J_y, g.xiy_y, c.H, c.mach, kd[2], kd[3],
                    ct0_dt, self.Fy, self.Qy, self.sy0, self.sy1)
         K.residual(self.phi_p, self.phit_p, self.phitt_p, self.Fx, self.Fy, g.xi_p, g.z_p, g.dxi, g.dy,
                    g.dz, g.J_n, c.A, c.mach, kd[4], kd[5], g.kc, g.surf, self.gam, self.wup, self.wlo,
@@ -197,11 +197,11 @@ class BlockSolver:
         Bt = c.B * scheme.ct[0] / dt * self.bt_scale
         ct0_dt = scheme.ct[0] / dt
         w = self.work
-        w[...] = self.R
+        K.scaled_copy(self.R, g.J_n, sfac, w)   # s R; s varies along xi lines off the chord
         # zeta first: with the wing/wake cut's abrupt change of z-coupling at the trailing edge,
         # the order xi-eta-zeta leaves a factorisation error that grows an odd-even TE mode.
         K.zeta_sweep(w, g.z_p, g.dz, g.J_n, sfac, g.kc, g.surf, self.gkap, c.mach, self.kind[4], self.kind[5], ct0_dt)
-        K.xi_sweep(w, self.Px, self.Mx, self.sx0, self.sx1, g.dxi, g.J_n, sfac, Bt)   # scales by s
+        K.xi_sweep(w, self.Px, self.Mx, self.sx0, self.sx1, g.dxi, g.J_n, sfac, Bt)
         K.eta_sweep(w, self.Qy, self.sy0, self.sy1, g.dy, g.J_n, sfac)
         return w
 
