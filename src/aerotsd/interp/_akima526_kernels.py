@@ -72,28 +72,6 @@ def select_neighbours(cand, d2, ncp, rtol, out):
             out[i, a] = mem[a]
 
 
-@numba.njit(parallel=True, cache=True, error_model="numpy")
-def neighbour_area(x, y, nbr, out):
-    """Sum over neighbour pairs of |n_z| (twice the projected triangle areas), ``out[n]``.
-
-    Pairs with |n_z| <= PAIR_RTOL |a||b| count zero, so ``out[i] == 0`` flags a point whose
-    neighbours are all collinear with it.
-    """
-    n, ncp = nbr.shape
-    for i in numba.prange(n):
-        s = 0.0
-        for p in range(ncp):
-            ax = x[nbr[i, p]] - x[i]
-            ay = y[nbr[i, p]] - y[i]
-            for q in range(p + 1, ncp):
-                bx = x[nbr[i, q]] - x[i]
-                by = y[nbr[i, q]] - y[i]
-                nz = ax * by - ay * bx
-                if abs(nz) > PAIR_RTOL * np.sqrt((ax * ax + ay * ay) * (bx * bx + by * by)):
-                    s += abs(nz)
-        out[i] = s
-
-
 # --------------------------------------------------------------------------------------------
 # Partial derivatives by the vector-product formula (IDPDRV, akima.md 2.1(c))
 # --------------------------------------------------------------------------------------------

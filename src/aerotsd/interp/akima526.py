@@ -81,11 +81,20 @@ def nearest_neighbours(x: np.ndarray, y: np.ndarray, ncp: int) -> np.ndarray:
         for i in np.nonzero(far <= dn * (1.0 + 2 * TIE_RTOL))[0]:
             _reselect_row(x, y, i, ncp, nbr)
 
-    area = np.empty(n)
-    K.neighbour_area(x, y, nbr, area)
-    for i in np.nonzero(area == 0.0)[0]:
+    for i in np.nonzero(_neighbour_area(x, y, nbr) == 0.0)[0]:
         _replace_collinear(x, y, i, nbr)
     return nbr
+
+
+def _neighbour_area(x, y, nbr):
+    """Sum over neighbour pairs of |n_z|, shape (n,); pairs with |n_z| <= PAIR_RTOL |a||b| count
+    zero, so 0 flags a point whose neighbours are all collinear with it."""
+    dx = x[nbr] - x[:, None]
+    dy = y[nbr] - y[:, None]
+    p, q = np.triu_indices(nbr.shape[1], 1)
+    nz = np.abs(dx[:, p] * dy[:, q] - dy[:, p] * dx[:, q])
+    rr = np.hypot(dx[:, p], dy[:, p]) * np.hypot(dx[:, q], dy[:, q])
+    return np.where(nz > K.PAIR_RTOL * rr, nz, 0.0).sum(axis=1)
 
 
 def _reselect_row(x, y, i, ncp, nbr):
