@@ -47,7 +47,7 @@ class GridSpec:
     z_far: float = 10.0
     stretch_z: float = 1.15
     quasi_2d: bool = False           # spanwise-uniform: surface over the whole span, no tip
-    tip_blend: float | None = None   # blend length beyond the tip (root chords); None: tip chord
+    tip_blend: float | None = None   # blend length beyond the tip (root chords); None: max(c_tip, 0.3 s)
     shear_length: float = 1.0        # decay of the shear ahead of / behind the chord (chords)
 
     def check(self) -> None:
@@ -174,13 +174,25 @@ def _blend(y, s, f_s, df_s, L):
     return f_s + df_s * L * (1.0 - e), df_s * e
 
 
+def _blend_chord(y, s, c_s, dc_s, L, c_far=1.0):
+    """Chord of the mapping beyond the tip: value and slope continuous at y = s, tending to
+    c_far (the root chord) far outboard, so J -> 1 and the outboard grid is not compressed:
+    b = c_s + dc_s t e^{-t/L} + (c_far - c_s)(1 - e^{-t/L})^2,  t = y - s."""
+    t = np.maximum(y - s, 0.0)
+    e = np.exp(-t / L)
+    b = c_s + dc_s * t * e + (c_far - c_s) * (1.0 - e) ** 2
+    db = dc_s * e * (1.0 - t / L) + 2.0 * (c_far - c_s) * (1.0 - e) * e / L
+    return b, db
+
+
 def build_sheared_grid(spec: GridSpec, x_le, chord, dx_le, dchord, semispan: float) -> ShearedGrid:
     """Build a sheared grid around one lifting surface (root at y = 0, symmetry there).
 
     ``x_le, chord, dx_le, dchord`` are vectorised callables of y on [0, semispan], all in root
     chords. Beyond the tip, x_le and chord are blended exponentially to constants (the
     "modified" shearing, smooth at the tip; see notes §2.3) with blend length
-    ``spec.tip_blend`` (default: the tip chord), limited so the chord stays above half the tip chord.
+    ``spec.tip_blend`` (default: the larger of the tip chord and 0.3 semispan); the chord of the
+    mapping tends to the root chord far outboard.
     """
     spec.check()
     if semispan <= 0:
@@ -203,9 +215,7 @@ def build_sheared_grid(spec: GridSpec, x_le, chord, dx_le, dchord, semispan: flo
     s = semispan
     c_tip, dc_tip = float(chord(np.array([s]))[0]), float(dchord(np.array([s]))[0])
     a_tip, da_tip = float(x_le(np.array([s]))[0]), float(dx_le(np.array([s]))[0])
-    L = spec.tip_blend if spec.tip_blend is not None else c_tip
-    if dc_tip < 0:
-        L = min(L, 0.5 * c_tip / -dc_tip)
+    L = spec.tip_blend if spec.tip_blend is not None else max(c_tip, 0.3 * s)
 
     def ab(y):
         y = np.asarray(y, dtype=float)
@@ -214,7 +224,7 @@ def build_sheared_grid(spec: GridSpec, x_le, chord, dx_le, dchord, semispan: flo
         a, da = np.asarray(x_le(yc), float), np.asarray(dx_le(yc), float)
         b, db = np.asarray(chord(yc), float), np.asarray(dchord(yc), float)
         ao, dao = _blend(y, s, a_tip, da_tip, L)
-        bo, dbo = _blend(y, s, c_tip, dc_tip, L)
+        bo, dbo = _blend_chord(y, s, c_tip, dc_tip, L)
         return (np.where(inside, a, ao), np.where(inside, b, bo),
                 np.where(inside, da, dao), np.where(inside, db, dbo))
 
