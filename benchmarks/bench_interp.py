@@ -109,8 +109,13 @@ def main(argv=None):
     m = int(round(np.sqrt(ns)))
     xd = yd = np.linspace(0.0, 1.0, m)
     zd = np.sin(3.0 * xd[:, None]) * np.cos(2.0 * yd[None, :])
-    _, rec = _bench("Akima760Operator", lambda: Akima760Operator(xd, yd, xt, yt),
-                    lambda o: o(zd), 5, args.repeat, n_source=m * m, grid=[m, m], n_target=nt)
+    op, rec = _bench("Akima760Operator", lambda: Akima760Operator(xd, yd, xt, yt),
+                     lambda o: o(zd), 5, args.repeat, n_source=m * m, grid=[m, m], n_target=nt)
+    # one numba thread: the figure that does not depend on other processes' load
+    threads = numba.get_num_threads()
+    numba.set_num_threads(1)
+    rec["apply_1_thread"] = _summary(_times(lambda: op(zd), args.repeat), "ms")
+    numba.set_num_threads(threads)
     cases.append(rec)
 
     for nips in (ns, 1000):

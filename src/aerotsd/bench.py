@@ -21,7 +21,7 @@ from .tsd.solver import BlockSolver
 
 
 def bench_grid_spec() -> GridSpec:
-    return GridSpec(n_chord=48, n_span=20, x_upstream=10, x_downstream=15, z_far=10, dz0=0.015, y_outboard=1.5,
+    return GridSpec(n_chord=40, n_span=14, x_upstream=10, x_downstream=15, z_far=10, dz0=0.02, y_outboard=1.5,
                     stretch_x=1.12, stretch_y=1.12, stretch_z=1.12)
 
 

@@ -57,6 +57,17 @@ def test_neighbour_ties_keep_lower_index():
     assert nbr[4] == 6  # the diagonal neighbours are 6, 8, 16, 18
 
 
+def test_wide_ties_beyond_the_kdtree_candidates():
+    """A centre point with 30 equidistant neighbours (more than the KD-tree candidates): the
+    exact re-selection keeps the 4 lowest indices, as the all-points scan does."""
+    ang = np.random.default_rng(1).permutation(30) * (2 * np.pi / 30)
+    x = np.r_[0.0, np.cos(ang), 3.0 * np.cos(ang[:5])]
+    y = np.r_[0.0, np.sin(ang), 3.0 * np.sin(ang[:5])]
+    nbr = nearest_neighbours(x, y, 4)
+    assert nbr[0].tolist() == [1, 2, 3, 4]
+    np.testing.assert_array_equal(nbr, R.nearest_neighbours(x, y, 4))
+
+
 def test_collinear_neighbours_are_replaced():
     """A point whose nearest neighbours all lie on its line gets the nearest point off it."""
     x = np.array([0.0, 1.0, 2.0, 3.0, 4.0, 2.0])
