@@ -43,3 +43,29 @@ def test_bad_case_names_field(tmp_path, capsys, patch, field):
 def test_missing_file(tmp_path, capsys):
     rc = main(["run", str(tmp_path / "nope.yaml")])
     assert rc == 2 and "not found" in capsys.readouterr().err
+
+
+DIVERGING = """
+name: div
+flow: {mach: 0.9, alpha_deg: 1.0}
+geometry: {planform: f5, section: NACA 65A004.8}
+grid: {n_chord: 12, n_span: 6, dz0: 0.04, x_upstream: 5, x_downstream: 6, z_far: 5, y_outboard: 1.0}
+run:
+  kind: steady
+  steady: {max_iter: 400, s_max: 1.0e+8}
+"""
+
+
+def test_diverging_run_reports_where_and_keeps_results(tmp_path, capsys):
+    """A far too large pseudo time step makes the AF iteration diverge: the run stops with the step,
+    iteration, block and grid index and a hint, and results.h5 keeps the residual history."""
+    from aerotsd.io.results import read_results
+
+    rc, err = _run(tmp_path, DIVERGING, capsys)
+    assert rc == 3
+    for word in ("block 'wing'", "internal iteration", "grid index (i, j, k)", "Hint"):
+        assert word in err
+    assert "Traceback" not in err
+    r = read_results(tmp_path / "out" / "results.h5")
+    assert r["attrs"]["status"] == "diverged" and "diverged" in r["attrs"]["error"]
+    assert r["steady/rms"].size > 10           # the history up to the failure

@@ -73,16 +73,46 @@ def _first(zl, z00, off, g, pe, volf, wd, eps, cnt):
 
 
 @numba.njit(parallel=True, cache=True, error_model="numpy")
+def _column_stencil_sums(ze, ny, yidx, yoff, yg, sums):
+    """``sums[r, j, t, :]`` over the 3 points q of y-stencil t at (row r, column j), relative to
+    that row's own value d_q = z[r, j_q] - z[r, j]: (sum d, sum y_q d, sum d^2, sum g_q d).
+    The last is the y-primary estimate of stencil t at (r, j)."""
+    n0x = ze.shape[0]
+    for r in numba.prange(n0x):
+        for j in range(ny):
+            zrj = ze[r, j]
+            for t in range(4):
+                if yidx[j, t, 0] < 0:
+                    continue
+                a1 = 0.0
+                a2 = 0.0
+                a3 = 0.0
+                a4 = 0.0
+                for q in range(3):
+                    d = ze[r, yidx[j, t, q]] - zrj
+                    a1 += d
+                    a2 += yoff[j, t, q] * d
+                    a3 += d * d
+                    a4 += yg[j, t, q] * d
+                sums[r, j, t, 0] = a1
+                sums[r, j, t, 1] = a2
+                sums[r, j, t, 2] = a3
+                sums[r, j, t, 3] = a4
+
+
+@numba.njit(parallel=True, cache=True, error_model="numpy")
 def rg_pdrv(ze, nx, ny, xidx, xoff, xg, yidx, yoff, yg, zx, zy, zxy):
     """Estimates ``zx, zy, zxy[nx, ny]`` at the real grid nodes (akima.md 2.3(a), RGPD3P).
 
     For zxy each of the 16 (x-stencil, y-stencil) combinations needs sums over its 3 x 3 inner
-    points; they are assembled from per-row sums over each y-stencil (rows i-3 .. i+3), with
-    values taken relative to z00 so that the expanded residual sum keeps its accuracy.
+    points.  They are assembled from the column-stencil sums of each row (computed once per
+    call, relative to the row's value at the node's column) shifted to the node value z00, so
+    that all sums are of local differences and the expanded residual keeps its accuracy.
     """
+    sums = np.empty((ze.shape[0], ny, 4, 4))
+    _column_stencil_sums(ze, ny, yidx, yoff, yg, sums)
     nn = nx * ny
     nb = min(nn, _BLOCKS)
-    n0x = ze.shape[0]
     for blk in numba.prange(nb):
         pe = np.empty(16)
         volf = np.empty(16)
@@ -94,11 +124,6 @@ def rg_pdrv(ze, nx, ny, xidx, xoff, xg, yidx, yoff, yg, zx, zy, zxy):
         bx = np.empty(4)
         ay = np.empty(4)
         by = np.empty(4)
-        # per y-stencil t and row offset o = -3..3 (index o + 3): sums over the stencil's 3 points
-        s_z = np.empty((4, 7))    # sum (z - z00)
-        s_yz = np.empty((4, 7))   # sum y_q (z - z00)
-        s_zz = np.empty((4, 7))   # sum (z - z00)^2
-        s_gz = np.empty((4, 7))   # sum g_q (z - z(row, j)): y-primary estimate along that row
         for node in range(blk * nn // nb, (blk + 1) * nn // nb):
             i = node // ny
             j = node - i * ny
@@ -120,29 +145,6 @@ def rg_pdrv(ze, nx, ny, xidx, xoff, xg, yidx, yoff, yg, zx, zy, zxy):
                     cnt += 1
             zy[i, j] = _combine(pe, volf, wd, eps, cnt)
             # zxy: the 16 combinations of an x- and a y-stencil (4 x 4 points each)
-            for t in range(4):
-                if yidx[j, t, 0] < 0:
-                    continue
-                for o in range(-3, 4):
-                    r = i + o
-                    if o == 0 or r < 0 or r >= n0x:
-                        continue
-                    zrj = ze[r, j]
-                    a1 = 0.0
-                    a2 = 0.0
-                    a3 = 0.0
-                    a4 = 0.0
-                    for q in range(3):
-                        v = ze[r, yidx[j, t, q]]
-                        d = v - z00
-                        a1 += d
-                        a2 += yoff[j, t, q] * d
-                        a3 += d * d
-                        a4 += yg[j, t, q] * (v - zrj)
-                    s_z[t, o + 3] = a1
-                    s_yz[t, o + 3] = a2
-                    s_zz[t, o + 3] = a3
-                    s_gz[t, o + 3] = a4
             cnt = 0
             for s in range(4):
                 if xidx[i, s, 0] < 0:
@@ -157,9 +159,7 @@ def rg_pdrv(ze, nx, ny, xidx, xoff, xg, yidx, yoff, yg, zx, zy, zxy):
                     yo = yoff[j, t]
                     y1 = yo[0] + yo[1] + yo[2]
                     y2 = yo[0] * yo[0] + yo[1] * yo[1] + yo[2] * yo[2]
-                    # y-primary estimate at the node itself, for the mixed difference
-                    g0 = yg[j, t, 0] * (zc[t, 0] - z00) + yg[j, t, 1] * (zc[t, 1] - z00) \
-                        + yg[j, t, 2] * (zc[t, 2] - z00)
+                    g0 = sums[i, j, t, 3]   # y-primary estimate at the node itself
                     est = 0.0
                     sz = 0.0
                     sxz = 0.0
@@ -167,13 +167,16 @@ def rg_pdrv(ze, nx, ny, xidx, xoff, xg, yidx, yoff, yg, zx, zy, zxy):
                     sxyz = 0.0
                     szz = 0.0
                     for p in range(3):
-                        k = xidx[i, s, p] - i + 3
-                        est += gx[p] * (s_gz[t, k] - g0)
-                        sz += s_z[t, k]
-                        sxz += xo[p] * s_z[t, k]
-                        syz += s_yz[t, k]
-                        sxyz += xo[p] * s_yz[t, k]
-                        szz += s_zz[t, k]
+                        ip = xidx[i, s, p]
+                        e = zr[s, p] - z00           # row value relative to the node
+                        c1 = sums[ip, j, t, 0] + 3.0 * e
+                        c2 = sums[ip, j, t, 1] + y1 * e
+                        est += gx[p] * (sums[ip, j, t, 3] - g0)
+                        sz += c1
+                        sxz += xo[p] * c1
+                        syz += c2
+                        sxyz += xo[p] * c2
+                        szz += sums[ip, j, t, 2] + e * (2.0 * sums[ip, j, t, 0] + 3.0 * e)
                     # plane from the 1-D line fits, then the least-squares xy coefficient
                     c0 = 0.5 * (ax[s] + ay[t]) - z00
                     b10 = bx[s]
