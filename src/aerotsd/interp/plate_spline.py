@@ -13,10 +13,12 @@ Conditioning.  The coordinates are centred at the node centroid and divided by h
 side of the nodes' bounding box, so the kernel entries are O(1) and the affine columns O(1).
 This changes nothing in exact arithmetic (for s = 0: the kernel of scaled coordinates differs by
 a multiple of r^2, which the equilibrium conditions reduce to a constant absorbed in a0) and keeps
-the saddle-point matrix well scaled.  Its 1-norm condition number (``condition_number``,
-LAPACK's estimate from the LU factors) grows roughly like n^1.5-n^2; for a few thousand scattered
-nodes it is ~1e7-1e8 (benchmarks/README_interp.md), so the interpolation conditions hold to
-~1e-9 relative.
+the saddle-point matrix well scaled.  Its 1-norm condition number (``condition_number``, LAPACK's
+estimate from the LU factors), observed: node grids of 1024 / 2025 / 3969 nodes 1.7e6 / 6.8e6 /
+2.6e7 (~n^2); uniformly random nodes 1.3e8 / 2.4e9 / 1.2e11 for 1000 / 2000 / 4000 (driven by
+the closest pair).  Unscaled millimetre coordinates with an offset give ~1e21, i.e. singular.
+The LU solve is backward stable, so the nodes are still interpolated to ~1e-14 relative; the
+condition number bounds the error of the loads F, not of the fit (benchmarks/README_interp.md).
 
 Shapes: nodes ``xs, ys[n]``; targets ``xt, yt`` of any equal shape with m points;
 ``matrix_w, matrix_dwdx[m, n]`` (dense: the spline is global).
