@@ -1,0 +1,196 @@
+"""Modal aeroelastic coupling of one TSD block (seed section II.B; eqs. 3-6).
+
+* Mode shapes are splined from the structural nodes to the block's surface with the infinite
+  plate spline: deflection h at the nodes, cell-averaged slope dh/dx from h at the xi faces
+  (the same cell averages the flow tangency uses), and h at the 2 x 2 Gauss points of every
+  aerodynamic cell for the generalised forces.
+* Generalised forces (seed eq. 5): Q_r = q_inf * sum over cells of dCp_cell * int h_r dS, the
+  integral by 2 x 2 Gauss quadrature on the cell (dS = b(y) dxi dy c_r^2 on the sheared grid).
+* Time integration: the flow in c_r/U units, the structure in seconds (state space eq. 6). Each
+  flow time step runs internal iterations; in each one the structural step is re-taken with the
+  latest generalised force (StructuralTimeMarcher.trial), so the structure is converged inside
+  the step together with the flow and does not lag it. The step is accepted when both the flow
+  residual and the generalised coordinates have converged (or at max_inner).
+
+Units: structural model in SI (m, kg, s); mode shapes in m per unit generalised coordinate.
+"""
+
+from __future__ import annotations
+
+import time as _time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..grid.sheared import WING, ShearedGrid
+from ..interp import InfinitePlateSpline
+from ..structure.errors import ModalDataError
+from ..tsd.boundary import Shape, SurfaceCondition
+from ..tsd.coefficients import TIME_SCHEMES
+from ..tsd.loads import compute_loads
+from .integrator import ModalStateSpace, StructuralTimeMarcher, make_integrator
+
+_G = 1.0 / np.sqrt(3.0)   # 2-point Gauss abscissae on [-1, 1], weights 1
+
+
+@dataclass
+class SplinedModes:
+    """Mode shapes on one block: flow shapes (root chords) and Gauss weights of the forces."""
+
+    shapes: list            # [Shape] per mode; h in root chords per unit q
+    gaf: np.ndarray         # [n_modes, ni, nj]: int h_r dS over each surface cell (m^3 per unit q)
+    condition_number: float
+
+
+def _unique_nodes(xy: np.ndarray, w: np.ndarray, tol: float):
+    """Merge nodes closer than ``tol`` in the planform (upper and lower skins, coincident nodes):
+    mean deflection per bin of size tol. Nearly coincident nodes make the spline singular."""
+    key = np.floor(xy / tol).astype(np.int64)
+    _, inv = np.unique(key, axis=0, return_inverse=True)
+    inv = inv.ravel()
+    counts = np.bincount(inv)
+    xym = np.stack([np.bincount(inv, weights=xy[:, d]) / counts for d in range(2)], axis=1)
+    wm = np.stack([np.bincount(inv, weights=w[:, r]) / counts for r in range(w.shape[1])], axis=1)
+    return xym, wm
+
+
+def spline_modes(model, grid: ShearedGrid, c_ref: float, x0: float = 0.0, *, surface=None,
+                 component: str = "T3", smoothing: float = 0.0, max_outside: float = 0.1,
+                 merge_tol: float = 5e-3) -> SplinedModes:
+    """Spline the modes of ``model`` (SI) onto the surface of a horizontal block.
+
+    ``x0``: planform x of the root leading edge (grid x = 0). Structural nodes farther than
+    ``max_outside`` root chords outside the planform make the spline extrapolate: an error names them.
+    Nodes closer than ``merge_tol`` root chords are merged (mean deflection).
+    """
+    m = model.to_si()
+    xyz = m.node_xyz
+    w = m.component(component).T                              # [n_nodes, n_modes]
+    xs = (xyz[:, 0] - x0) / c_ref
+    ys = xyz[:, 1] / c_ref
+    # structural nodes must lie on (or near) the planform
+    s = grid.semispan
+    a_of = lambda y: np.interp(y, grid.y_f, grid.a_f)
+    b_of = lambda y: np.interp(y, grid.y_f, grid.b_f)
+    yc = np.clip(ys, 0.0, s)
+    dx = np.maximum(a_of(yc) - xs, xs - (a_of(yc) + b_of(yc)))
+    dist = np.maximum(np.maximum(dx, 0.0), np.maximum(np.maximum(-ys, ys - s), 0.0))
+    far = np.nonzero(dist > max_outside)[0]
+    if far.size:
+        ids = m.node_ids[far[:5]].tolist()
+        raise ModalDataError(
+            f"mode shapes: {far.size} structural node(s) lie more than {max_outside} root chords outside "
+            f"the planform (e.g. node ids {ids}, up to {dist.max():.2f} c_r): the spline would extrapolate; "
+            "check units and the planform origin")
+    pts, wm = _unique_nodes(np.column_stack([xs, ys]), w, merge_tol)
+
+    js = np.arange(grid.j_tip)
+    ia, ib = grid.i_le, grid.i_te + 1
+    xi_f = grid.xi_f[ia:ib + 1]
+    xi_n = grid.xi[ia:ib]
+    yj = grid.y[js]
+    # targets: nodes, xi faces, Gauss points
+    XN = grid.a_n[js][None, :] + grid.b_n[js][None, :] * xi_n[:, None]
+    XF = grid.a_n[js][None, :] + grid.b_n[js][None, :] * xi_f[:, None]
+    xc = 0.5 * (xi_f[1:] + xi_f[:-1])
+    hx = 0.5 * (xi_f[1:] - xi_f[:-1])
+    ycn = 0.5 * (grid.y_f[js + 1] + grid.y_f[js])
+    hy = 0.5 * (grid.y_f[js + 1] - grid.y_f[js])
+    gx = np.stack([xc - _G * hx, xc + _G * hx])               # [2, nI]
+    gy = np.stack([ycn - _G * hy, ycn + _G * hy])             # [2, nJ]
+    GXI = gx[:, None, :, None] * np.ones((2, 2, 1, js.size))  # [2, 2, nI, nJ]
+    GY = gy[None, :, None, :] * np.ones((2, 2, xc.size, 1))
+    GX = a_of(GY) + b_of(GY) * GXI
+    targets_x = np.concatenate([XN.ravel(), XF.ravel(), GX.ravel()])
+    targets_y = np.concatenate([np.broadcast_to(yj, XN.shape).ravel(), np.broadcast_to(yj, XF.shape).ravel(), GY.ravel()])
+    ips = InfinitePlateSpline(pts[:, 0], pts[:, 1], targets_x, targets_y, smoothing=smoothing)
+    nN, nF = XN.size, XF.size
+    shapes = []
+    gaf = np.zeros((m.n_modes, grid.ni, grid.nj))
+    for r in range(m.n_modes):
+        vals, _ = ips(wm[:, r])
+        hN = vals[:nN].reshape(XN.shape) / c_ref
+        hF = vals[nN:nN + nF].reshape(XF.shape) / c_ref
+        hG = vals[nN + nF:].reshape(GX.shape)                 # m per unit q
+        h = np.zeros((grid.ni, grid.nj))
+        slope = np.zeros((grid.ni, grid.nj))
+        h[ia:ib, :grid.j_tip] = hN
+        slope[ia:ib, :grid.j_tip] = np.diff(hF, axis=0) / (np.diff(XF, axis=0))
+        on = grid.surf == WING
+        shapes.append(Shape(f"mode{r + 1}", np.where(on, h, 0.0), np.where(on, slope, 0.0)))
+        # int h dS on each cell: 2 x 2 Gauss, dS = b(y) dxi dy c_r^2 (sheared cell)
+        integrand = hG * b_of(GY)
+        gaf[r, ia:ib, :grid.j_tip] = integrand.sum(axis=(0, 1)) * hx[:, None] * hy[None, :] * c_ref**2
+    return SplinedModes(shapes=shapes, gaf=gaf, condition_number=ips.condition_number)
+
+
+@dataclass
+class AeroelasticHistory:
+    t: list = field(default_factory=list)        # s
+    q: list = field(default_factory=list)        # generalised coordinates
+    qdot: list = field(default_factory=list)     # 1/s
+    Q: list = field(default_factory=list)        # generalised forces (N m per unit q)
+    CL: list = field(default_factory=list)
+    inner: list = field(default_factory=list)
+    wall_time: float = 0.0
+
+    def arrays(self) -> dict:
+        return {k: np.array(getattr(self, k)) for k in ("t", "q", "qdot", "Q", "CL", "inner")}
+
+
+def generalized_forces(dcp: np.ndarray, gaf: np.ndarray, q_inf: float) -> np.ndarray:
+    """Q_r = q_inf sum_cells dCp * int h_r dS (seed eq. 5, 2 x 2 Gauss weights in ``gaf``)."""
+    return q_inf * np.tensordot(gaf, dcp, axes=([1, 2], [0, 1]))
+
+
+def aeroelastic_response(solver, bc: SurfaceCondition, modes: SplinedModes, model, *, velocity: float,
+                         density: float, c_ref: float, dt: float, n_steps: int, q0dot: np.ndarray,
+                         integrator: str = "state_transition", time_order: int = 2, max_inner: int = 8,
+                         inner_tol: float = 1e-3, q_tol: float = 1e-6, aero: bool = True,
+                         history: AeroelasticHistory | None = None, log=None) -> AeroelasticHistory:
+    """March the coupled system from the solver's current (steady) state.
+
+    ``bc`` carries the static surface condition and the mode shapes (``modes.shapes``) in order;
+    ``dt`` is the flow time step in c_r/U; the structure steps dt c_r / U seconds.
+    ``q0dot`` initial modal velocities (1/s). ``aero=False`` switches the aerodynamic forces off.
+    """
+    h = history if history is not None else AeroelasticHistory()
+    sys = ModalStateSpace.from_modal_model(model.to_si())
+    integ = make_integrator(integrator, sys)
+    n = sys.n_modes
+    U = float(velocity)
+    q_inf = 0.5 * density * U * U
+    dt_s = dt * c_ref / U
+    sch = TIME_SCHEMES[time_order]
+    loads = compute_loads(solver, None, None)
+    Q0 = generalized_forces(loads.dcp, modes.gaf, q_inf) if aero else np.zeros(n)
+    marcher = StructuralTimeMarcher(integ, np.concatenate([np.zeros(n), np.asarray(q0dot, float)]), Q0)
+    solver.reset_history()
+    t0 = _time.perf_counter()
+    for step in range(n_steps):
+        solver.begin_step()
+        Q_est = marcher.extrapolated_force()
+        x = marcher.trial(Q_est, dt_s)
+        r0 = None
+        for m in range(max_inner):
+            solver.set_surface_bc(*bc.evaluate(x[:n], x[n:] * c_ref / U))
+            info = solver.iterate(dt, sch)
+            r0 = info.rms if r0 is None else r0
+            loads = compute_loads(solver, dt, sch)
+            Q_est = generalized_forces(loads.dcp, modes.gaf, q_inf) if aero else np.zeros(n)
+            x_new = marcher.trial(Q_est, dt_s)
+            dq = np.max(np.abs(x_new[:n] - x[:n])) / max(np.max(np.abs(x_new[:n])), 1e-30)
+            x = x_new
+            if m > 0 and info.rms <= inner_tol * r0 and dq <= q_tol:
+                break
+        x = marcher.accept(Q_est, dt_s, x)
+        h.t.append(marcher.t)
+        h.q.append(x[:n].copy())
+        h.qdot.append(x[n:].copy())
+        h.Q.append(Q_est.copy())
+        h.CL.append(loads.CL)
+        h.inner.append(m + 1)
+        if log and step % 100 == 0:
+            log(f"  step {step:5d}  t {marcher.t:.4f} s  q {np.array2string(x[:n], precision=3)}  inner {m + 1}")
+    h.wall_time = _time.perf_counter() - t0
+    return h
