@@ -58,7 +58,8 @@ def nearest_neighbours(x: np.ndarray, y: np.ndarray, ncp: int) -> np.ndarray:
 
     Ties (distances equal to within ``TIE_RTOL``) keep the lower index.  If a point and all its
     neighbours are collinear, the farthest neighbour is replaced by the nearest point off that
-    line.  Rows are sorted by distance, then index.
+    line (which then ends the row).  Rows are otherwise sorted by distance, then index; the order
+    does not affect the estimates.
     """
     n = x.size
     pts = np.column_stack((x, y))
