@@ -17,8 +17,9 @@ the saddle-point matrix well scaled.  Its 1-norm condition number (``condition_n
 estimate from the LU factors), observed: node grids of 1024 / 2025 / 3969 nodes 1.7e6 / 6.8e6 /
 2.6e7 (~n^2); uniformly random nodes 1.3e8 / 2.4e9 / 1.2e11 for 1000 / 2000 / 4000 (driven by
 the closest pair).  Unscaled millimetre coordinates with an offset give ~1e21, i.e. singular.
-The LU solve is backward stable, so the nodes are still interpolated to ~1e-14 relative; the
-condition number bounds the error of the loads F, not of the fit (benchmarks/README_interp.md).
+The LU solve is backward stable, so the fit stays far better than the condition number
+suggests: the nodes are interpolated to 1e-14 (smooth data, 4000 random nodes, condition 1e11)
+to 1e-11 (random data, 300 nodes) relative; rough data mean large loads F and larger residuals.
 
 Shapes: nodes ``xs, ys[n]``; targets ``xt, yt`` of any equal shape with m points;
 ``matrix_w, matrix_dwdx[m, n]`` (dense: the spline is global).
