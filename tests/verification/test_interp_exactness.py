@@ -205,8 +205,8 @@ def test_760_interpolates_data():
 
 def test_plate_spline_interpolates_and_reproduces_planes():
     """Nodes are interpolated and planes reproduced with dw/dx = slope.  1e-10 relative: the
-    backward-stable LU solve leaves residuals of ~cond * eps * |w| only in the (harmless) load
-    coefficients, not in the fit (observed ~1e-14)."""
+    backward-stable LU solve leaves node residuals of ~eps |A| |F| (observed 7e-12 for these
+    random data at condition 2.7e6; 1e-14 for the plane, whose loads F vanish)."""
     xs, ys = _scattered(300, seed=13)
     xt, yt = _around(xs, ys, m=300, seed=14)
     ws = np.random.default_rng(15).standard_normal(xs.size)
