@@ -79,7 +79,7 @@ def spline_modes(model, grid: ShearedGrid, c_ref: float, x0: float = 0.0, *, sur
     if far.size:
         ids = m.node_ids[far[:5]].tolist()
         raise ModalDataError(
-            f"mode shapes: {far.size} structural node(s) lie more than {max_outside} root chords outside "
+            "node_xyz", f"{far.size} structural node(s) lie more than {max_outside} root chords outside "
             f"the planform (e.g. node ids {ids}, up to {dist.max():.2f} c_r): the spline would extrapolate; "
             "check units and the planform origin")
     pts, wm = _unique_nodes(np.column_stack([xs, ys]), w, merge_tol)
