@@ -18,7 +18,7 @@ from .io.case import AspectRatio, Case, CaseError, Stations, Trapezoid
 from .tsd.boundary import SurfaceCondition, control_shape, pitch_shape, plunge_shape, surface_slopes
 from .tsd.coefficients import COEFFICIENT_SETS, custom
 from .tsd.loads import compute_loads
-from .tsd.march import ForcedHistory, SinusoidalMotion, SteadyControls, SteadyHistory, run_forced, solve_steady
+from .tsd.march import ForcedHistory, SinusoidalMotion, SteadyControls, SteadyHistory, StepMotion, run_forced, solve_steady
 from .tsd.solver import BlockSolver, SolverDivergence
 
 
@@ -103,6 +103,8 @@ def prepare(case: Case, base_dir: Path | None = None) -> RunResult:
     if case.run.kind == "forced":
         if m is None:
             raise CaseError("run.motion: required when run.kind is 'forced'")
+        if m.law == "step" and (case.run.time_step is None or case.run.steps is None):
+            raise CaseError("run.time_step, run.steps: required for a step motion (run.motion.law: step)")
         if m.kind == "pitch":
             shapes = [pitch_shape(grid, m.axis_x)]
         elif m.kind == "plunge":
@@ -113,6 +115,10 @@ def prepare(case: Case, base_dir: Path | None = None) -> RunResult:
                 raise CaseError(f"run.motion.control: '{m.control}' is not a control surface; defined: {names}")
             shapes = [control_shape(grid, surface, m.control, c_r)]
     up, lo = surface_slopes(grid, surface, c_r)
+    for c in case.geometry.control_surfaces:     # static hinge rotations enter the slopes
+        if c.deflection_deg:
+            d = np.radians(c.deflection_deg) * control_shape(grid, surface, c.name, c_r).slope
+            up, lo = up + d, lo + d
     res.bc = SurfaceCondition(grid, up, lo, np.radians(case.flow.alpha_deg), shapes)
     return res
 
@@ -136,10 +142,14 @@ def execute(res: RunResult, log=None) -> RunResult:
                 f"converged {res.steady.converged}, CL {res.steady_loads.CL:+.5f}, CM {res.steady_loads.CM:+.5f}")
         if case.run.kind == "forced":
             amp = m.amplitude_deg if m.kind == "plunge" else np.radians(m.amplitude_deg)
-            motion = SinusoidalMotion(omega=2.0 * m.reduced_frequency, amplitude=np.array([amp]), mean=np.array([0.0]))
+            if m.law == "sinusoidal":
+                motion = SinusoidalMotion(omega=2.0 * m.reduced_frequency, amplitude=np.array([amp]), mean=np.array([0.0]))
+            else:
+                motion = StepMotion(amplitude=np.array([amp]), mean=np.array([0.0]), ramp=m.ramp)
             res.forced = ForcedHistory()
             run_forced(res.solver, res.bc, motion, steps_per_cycle=case.run.steps_per_cycle, n_cycles=case.run.cycles,
-                       n_harmonic_cycles=case.run.harmonic_cycles, time_order=case.run.time_order,
+                       n_harmonic_cycles=case.run.harmonic_cycles, dt=case.run.time_step, n_steps=case.run.steps,
+                       time_order=case.run.time_order,
                        max_inner=case.run.max_inner, inner_tol=case.run.inner_tol,
                        x_ref=m.axis_x if m.kind == "pitch" else 0.25, history=res.forced, log=log)
     except SolverDivergence as exc:

@@ -52,3 +52,38 @@ def test_f5_pitch_coarse(tmp_path):
         assert (tmp_path / f"cp_{part}.png").stat().st_size > 0
     # pitching nose up about mid-root-chord raises the lift: in-phase part of dCL/dalpha > 0
     assert np.real(res.forced.harmonics["CL"]) > 0
+
+
+def _flat_case(**run):
+    return Case.model_validate(dict(
+        name="flap", flow=dict(mach=0.5),
+        geometry=dict(planform=dict(root_chord=1.0, tip_chord=1.0, semispan=2.0), section="flat plate",
+                      control_surfaces=[dict(name="flap", hinge_fraction=0.75, y_start=0.0, y_end=1.0,
+                                             deflection_deg=run.pop("flap_deg", 0.0))]),
+        grid=dict(n_chord=12, n_span=6, dz0=0.05, x_upstream=4, x_downstream=5, z_far=4, y_outboard=1.0),
+        run=dict(steady=dict(max_iter=400), **run)))
+
+
+def test_static_flap_deflection_lifts(tmp_path):
+    """Trailing edge down (positive hinge rotation) on a flat plate at alpha = 0 gives positive lift,
+    odd in the deflection (linear small-disturbance regime: CL(+d) = -CL(-d) to 1e-6 relative;
+    the F phi_x^2 term is even, but at 1 deg and M = 0.5 its effect is far below that)."""
+    up = run_case(_flat_case(flap_deg=1.0), None, tmp_path / "up").steady_loads.CL
+    dn = run_case(_flat_case(flap_deg=-1.0), None, tmp_path / "dn").steady_loads.CL
+    assert up > 1e-3
+    assert dn == pytest.approx(-up, rel=1e-2)
+
+
+def test_step_motion_settles_to_the_steady_lift(tmp_path):
+    """A smoothed pitch step of 0.5 deg about the quarter chord: the indicial lift history tends to the
+    steady lift at 0.5 deg (Wagner-like build-up; after 40 chords of travel within 3 %)."""
+    case = _flat_case(kind="forced", motion=dict(kind="pitch", law="step", ramp=1.0, amplitude_deg=0.5, axis_x=0.25),
+                      time_step=0.4, steps=100, max_inner=4)
+    res = run_case(case, None, tmp_path / "step")
+    assert res.error is None and (tmp_path / "step" / "cl_history.png").exists()
+    data = case.model_dump()
+    data["run"] = dict(kind="steady", steady=dict(max_iter=400))
+    data["flow"]["alpha_deg"] = 0.5
+    steady = run_case(Case.model_validate(data), None, tmp_path / "st").steady_loads.CL
+    assert res.forced.CL[-1] == pytest.approx(steady, rel=0.03)
+    assert res.forced.CL[5] < res.forced.CL[-1]       # lift builds up

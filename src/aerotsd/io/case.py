@@ -55,6 +55,7 @@ class ControlSurfaceSpec(_Model):
     hinge_fraction: float | tuple[float, float]
     y_start: float
     y_end: float
+    deflection_deg: float = Field(0.0, ge=-30.0, le=30.0, description="static hinge rotation, TE down")
 
 
 class Geometry(_Model):
@@ -97,11 +98,20 @@ class SteadyRun(_Model):
 
 class Motion(_Model):
     kind: Literal["pitch", "plunge", "control"]
+    law: Literal["sinusoidal", "step"] = "sinusoidal"
+    ramp: float = Field(1.0, gt=0.0, description="step law: duration of the smoothed step (c_r/U)")
     axis_x: float = Field(0.25, description="pitch axis x from the root leading edge, in root chords")
     control: str | None = None
     amplitude_deg: float = Field(0.1, description="pitch or hinge amplitude (deg); plunge: root chords")
     mean_deg: float = 0.0
-    reduced_frequency: float = Field(gt=0.0, description="k = omega c_r / (2 U)")
+    reduced_frequency: float | None = Field(None, gt=0.0, description="k = omega c_r / (2 U), sinusoidal law")
+
+    @field_validator("reduced_frequency")
+    @classmethod
+    def _k(cls, v, info):
+        if v is None and info.data.get("law", "sinusoidal") == "sinusoidal":
+            raise ValueError("required for the sinusoidal law")
+        return v
 
 
 class Run(_Model):
@@ -112,6 +122,8 @@ class Run(_Model):
     steps_per_cycle: int = Field(64, ge=8)
     cycles: int = Field(3, ge=1)
     harmonic_cycles: int = Field(1, ge=1)
+    time_step: float | None = Field(None, gt=0.0, description="step law: time step (c_r/U)")
+    steps: int | None = Field(None, ge=1, description="step law: number of time steps")
     max_inner: int = Field(6, ge=1)
     inner_tol: float = Field(1e-3, gt=0.0)
 

@@ -55,6 +55,7 @@ def plot_case(res, outdir: Path) -> list[Path]:
                           f"{case.name}: first-harmonic Cp, {part} part ({unit}), k = {case.run.motion.reduced_frequency}",
                           f"Cp {part} ({unit})", p, invert=False)
             paths.append(p)
+    if res.forced is not None and res.forced.t:
         fig, ax = plt.subplots(figsize=(6, 3.5))
         ax.plot(res.forced.t, res.forced.CL)
         ax.set_xlabel("t U / c_r")

@@ -87,6 +87,23 @@ class SinusoidalMotion:
 
 
 @dataclass
+class StepMotion:
+    """A smoothed step: q_r(t) = mean_r + amplitude_r (1 - cos(pi t / ramp)) / 2 for t < ramp, then
+    mean_r + amplitude_r (a ramp of finite duration avoids an impulsive start, notes §10.11)."""
+
+    amplitude: np.ndarray
+    mean: np.ndarray
+    ramp: float
+
+    def __call__(self, t: float):
+        if t >= self.ramp:
+            return self.mean + self.amplitude, np.zeros_like(self.amplitude)
+        w = np.pi / self.ramp
+        return (self.mean + self.amplitude * 0.5 * (1.0 - np.cos(w * t)),
+                self.amplitude * 0.5 * w * np.sin(w * t))
+
+
+@dataclass
 class ForcedHistory:
     t: list = field(default_factory=list)
     q: list = field(default_factory=list)
@@ -99,24 +116,34 @@ class ForcedHistory:
     steps: int = 0
 
 
-def run_forced(solver: BlockSolver, bc: SurfaceCondition, motion: SinusoidalMotion, *, steps_per_cycle: int,
-               n_cycles: int, n_harmonic_cycles: int = 1, time_order: int = 2, max_inner: int = 10,
+def run_forced(solver: BlockSolver, bc: SurfaceCondition, motion, *, steps_per_cycle: int | None = None,
+               n_cycles: int | None = None, n_harmonic_cycles: int = 1, dt: float | None = None,
+               n_steps: int | None = None, time_order: int = 2, max_inner: int = 10,
                inner_tol: float = 1e-3, x_ref: float = 0.25, history: ForcedHistory | None = None,
                log=None) -> ForcedHistory:
-    """March a sinusoidal prescribed motion from the current (steady) state.
+    """March a prescribed motion (SinusoidalMotion or StepMotion) from the current (steady) state.
 
-    The first harmonics (complex, e^{i omega t} convention) of CL, CM, section cl, cm and the
-    surface Cp over the last ``n_harmonic_cycles`` cycles are divided by the first harmonic of
-    the first shape's coordinate: transfer functions per unit motion (per radian for pitch).
+    Sinusoidal: ``steps_per_cycle`` x ``n_cycles`` steps; the first harmonics (complex,
+    e^{i omega t} convention) of CL, CM, section cl, cm and the surface Cp over the last
+    ``n_harmonic_cycles`` cycles are divided by the first harmonic of the first shape's
+    coordinate: transfer functions per unit motion (per radian for pitch).
+    Step: ``n_steps`` steps of ``dt`` (c_r/U); histories only.
     """
-    if n_harmonic_cycles > n_cycles:
-        raise ValueError("run.harmonic_cycles: must not exceed run.cycles")
     h = history if history is not None else ForcedHistory()
     sch = TIME_SCHEMES[time_order]
-    dt = 2.0 * np.pi / motion.omega / steps_per_cycle
-    nsteps = steps_per_cycle * n_cycles
-    first_harm = nsteps - steps_per_cycle * n_harmonic_cycles
-    acc = HarmonicAccumulator(motion.omega)
+    periodic = isinstance(motion, SinusoidalMotion)
+    if periodic:
+        if n_harmonic_cycles > n_cycles:
+            raise ValueError("run.harmonic_cycles: must not exceed run.cycles")
+        dt = 2.0 * np.pi / motion.omega / steps_per_cycle
+        nsteps = steps_per_cycle * n_cycles
+        first_harm = nsteps - steps_per_cycle * n_harmonic_cycles
+        acc = HarmonicAccumulator(motion.omega)
+    else:
+        if dt is None or n_steps is None:
+            raise ValueError("run.time_step and run.steps: required for a step motion")
+        nsteps, first_harm, acc = n_steps, n_steps, None
+        steps_per_cycle = max(n_steps // 10, 1)   # log interval
     solver.reset_history()
     t0 = _time.perf_counter()
     for n in range(nsteps):
@@ -145,9 +172,10 @@ def run_forced(solver: BlockSolver, bc: SurfaceCondition, motion: SinusoidalMoti
                     cp_up=loads.cp_up, cp_lo=loads.cp_lo)
         if log and n % steps_per_cycle == 0:
             log(f"  step {n:5d}  t {t:8.3f}  CL {loads.CL:+.5f}  inner {m + 1}")
-    res = acc.result()
-    q1 = res.pop("q")[0]
-    h.harmonics = {k: v / q1 for k, v in res.items()}
-    h.harmonics["q1"] = q1
+    if acc is not None:
+        res = acc.result()
+        q1 = res.pop("q")[0]
+        h.harmonics = {k: v / q1 for k, v in res.items()}
+        h.harmonics["q1"] = q1
     h.wall_time = _time.perf_counter() - t0
     return h

@@ -1,0 +1,437 @@
+"""Verification of the TSD flow solver in its quasi-2-D limit: flat-plate lift slope and its grid
+convergence, exact up/down symmetry of symmetric sections, a captured transonic shock (position,
+jump relation, discrete conservation) and the pitching flat plate against Theodorsen's theory,
+with a time-step convergence check of the second-order time differencing.
+
+Every grid is quasi-2-D: one span cell, symmetry on both span faces, chord 1, so J = 1 and x = xi.
+Observed values (quiet machine, HEAD 20e8566) are quoted next to each tolerance.
+"""
+
+import numpy as np
+import pytest
+from scipy.special import hankel2
+
+from aerotsd.geometry import LiftingSurface, Planform, biconvex, flat_plate, naca4
+from aerotsd.grid.sheared import WAKE, WING, GridSpec, build_sheared_grid
+from aerotsd.tsd import kernels as K
+from aerotsd.tsd.boundary import SurfaceCondition, pitch_shape, surface_slopes
+from aerotsd.tsd.coefficients import TIME_SCHEMES, nasa_ames
+from aerotsd.tsd.loads import HarmonicAccumulator, compute_loads
+from aerotsd.tsd.march import SinusoidalMotion, SteadyControls, run_forced, solve_steady
+from aerotsd.tsd.solver import BlockSolver, SolverDivergence
+
+
+def _one(y):
+    return np.ones_like(y)
+
+
+def _zero(y):
+    return np.zeros_like(y)
+
+
+def _grid(n_chord, far=20.0, dz0=None, cluster=0.3, stretch=1.12):
+    """Quasi-2-D grid, chord 1; far field `far` chords up, down, above and below."""
+    spec = GridSpec(n_chord=n_chord, n_span=1, quasi_2d=True, x_upstream=far, x_downstream=far,
+                    z_far=far, dz0=0.5 / n_chord if dz0 is None else dz0, cluster_le=cluster,
+                    cluster_te=cluster, stretch_x=stretch, stretch_z=stretch)
+    return build_sheared_grid(spec, _zero, _one, _zero, _zero, 1.0)
+
+
+def _surface(section):
+    return LiftingSurface(Planform(y=np.array([0.0, 1.0]), x_le=np.array([0.0, 0.0]),
+                                   chord=np.array([1.0, 1.0])), section)
+
+
+def _setup(grid, mach, section, alpha_deg=0.0, shapes=()):
+    solver = BlockSolver(grid, nasa_ames(mach), {"ymax": "symmetry"})
+    up, lo = surface_slopes(grid, _surface(section), c_ref=1.0)
+    return solver, SurfaceCondition(grid, up, lo, np.radians(alpha_deg), list(shapes))
+
+
+def _steady(grid, mach, section, alpha_deg=0.0, **controls):
+    solver, bc = _setup(grid, mach, section, alpha_deg)
+    hist = solve_steady(solver, bc, SteadyControls(**controls))
+    return solver, hist
+
+
+def _surface_phi(solver):
+    """phi extrapolated to z = 0+ and z = 0- [ni] (the values the loads use)."""
+    g = solver.grid
+    up, lo = np.empty((g.ni, g.nj)), np.empty((g.ni, g.nj))
+    K.surface_values(solver.phi_p, g.z_p, g.kc, up, lo)
+    return up[:, 0], lo[:, 0]
+
+
+# ---------------------------------------------------------------------------------------------
+# 1. Flat plate, M = 0.5: lift slope and its grid convergence
+# ---------------------------------------------------------------------------------------------
+
+M_PLATE, ALPHA_PLATE = 0.5, 0.5
+
+
+def _lift_slope(grid):
+    solver, _ = _steady(grid, M_PLATE, flat_plate(), ALPHA_PLATE, max_iter=1500, tol=1e-7)
+    return compute_loads(solver, None, None).CL / np.radians(ALPHA_PLATE)
+
+
+def test_flat_plate_lift_slope_and_grid_convergence():
+    """n_chord 20/40/80 (dz0 = 0.5/n_chord), far field 20 chords.
+
+    Observed: cl_alpha / (2 pi / beta) - 1 = -1.409 %, -1.330 %, -1.298 %; successive differences
+    5.71e-3, 2.39e-3, observed order p = log2(d1/d2) = 1.26 (the leading-edge singularity keeps
+    it below 2). The 2 % tolerance is the far-field truncation, not the chord resolution: at 20
+    chords the error is about -0.28 c/D (next test), and Richardson extrapolation in n_chord leaves
+    -1.28 %, so the error left by the chord grid at n_chord = 80 is ~0.02 %.
+    """
+    exact = 2.0 * np.pi / np.sqrt(1.0 - M_PLATE**2)
+    cla = np.array([_lift_slope(_grid(n)) for n in (20, 40, 80)])
+    err = cla / exact - 1.0
+    assert np.all(np.abs(err) < 0.02), err
+    assert abs(err[0]) > abs(err[1]) > abs(err[2]), err          # monotone convergence
+    d1, d2 = cla[1] - cla[0], cla[2] - cla[1]
+    assert d1 * d2 > 0.0, (d1, d2)                               # no oscillation
+    order = np.log2(d1 / d2)
+    # observed 1.26; >= 1 asks for at least first-order convergence of the circulation
+    assert order > 1.0, order
+
+
+def test_flat_plate_far_field_error_is_first_order_in_distance():
+    """n_chord = 20 with the far field at 10, 20, 40 chords: lift-slope error -2.70 %, -1.41 %,
+    -0.74 %, i.e. error x D = -0.27, -0.28, -0.30 chords: first order in c/D (observed orders 0.93,
+    0.93; band 0.8-1.2). This is what sets the 2 % tolerance of the test above."""
+    exact = 2.0 * np.pi / np.sqrt(1.0 - M_PLATE**2)
+    err = np.array([_lift_slope(_grid(20, far=far)) / exact - 1.0 for far in (10.0, 20.0, 40.0)])
+    assert np.all(err < 0.0), err
+    orders = np.log2(err[:-1] / err[1:])
+    assert np.all((orders > 0.8) & (orders < 1.2)), (err, orders)
+
+
+# ---------------------------------------------------------------------------------------------
+# 2. Symmetric sections at alpha = 0: exact up/down symmetry
+# ---------------------------------------------------------------------------------------------
+
+SYMMETRIC = {"naca0012": lambda: naca4("0012"), "biconvex10": lambda: biconvex(0.10)}
+
+
+@pytest.mark.parametrize("mach", [0.5, 0.8])
+@pytest.mark.parametrize("name", SYMMETRIC)
+def test_symmetric_section_has_symmetric_pressures(name, mach):
+    """NACA 0012 and a 10 % biconvex (M = 0.8: supersonic pockets and shocks on both sides) on
+    n_chord = 40, far 20: the grid is mirror-symmetric about z = 0, so upper and lower Cp may differ
+    only by round-off. Tolerance 1e-12 of max |Cp| (and |CL| < 1e-12): observed 6e-14 to 4e-13 for
+    Cp, |CL| <= 1.3e-14. The one-directional Thomas sweeps in zeta inject asymmetric round-off at
+    every iteration and the circulation mode is weakly damped, so the asymmetry accumulates while
+    the update does not vanish: with s_max = 25 it stays below 1e-12; with the default s_max = 400
+    it reaches 1.5e-11 (M = 0.8), because there the steady iteration stalls and phi keeps drifting
+    by a constant (see test_symmetric_steady_residual_converges below)."""
+    solver, _ = _steady(_grid(40), mach, SYMMETRIC[name](), 0.0, max_iter=1500, tol=1e-6, s_max=25.0)
+    g = solver.grid
+    L = compute_loads(solver, None, None)
+    on = slice(g.i_le, g.i_te + 1)
+    cu, cl = L.cp_up[on, 0], L.cp_lo[on, 0]
+    scale = np.max(np.abs(cu))
+    assert scale > 0.2                                   # a real thickness flow
+    assert np.max(np.abs(cu - cl)) <= 1e-12 * scale, np.max(np.abs(cu - cl)) / scale
+    assert abs(L.CL) < 1e-12, L.CL
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "steady far-field conditions leave the steady problem singular and incompatible: with the "
+    "nonreflecting fluxes at dt -> inf (up/downstream phi_x = 0, top/bottom phi_z = -+M phi_x) no "
+    "boundary fixes phi, phi + const solves it, and the net top/bottom flux -M sum(phi_x) of a "
+    "thickness flow is not balanced; the RMS residual stalls at ~6e-7 (max ~1.5e-5 at the four "
+    "far-field corners) while phi drifts uniformly by -1.4e-5 per iteration (n_chord 40, far 20)"))
+def test_symmetric_steady_residual_converges():
+    """Biconvex 10 %, M = 0.5, alpha = 0, n_chord = 20: the residual should fall by 1e-8."""
+    _, hist = _steady(_grid(20), 0.5, biconvex(0.10), 0.0, max_iter=1500, tol=1e-8)
+    assert hist.converged, hist.rms[-1]
+
+
+@pytest.mark.xfail(strict=True, raises=SolverDivergence, reason=(
+    "steady AF with the default pseudo-time cycle (s up to 400) diverges for M <= 0.3 at the node "
+    "ahead of the leading edge; converges with s_max = 25 (M = 0.1) or 100 (M = 0.2, 0.3)"))
+def test_steady_low_mach_default_controls():
+    """Flat plate, M = 0.1, alpha = 0.5 deg, n_chord = 40, far 20, default SteadyControls."""
+    solver, bc = _setup(_grid(40), 0.1, flat_plate(), 0.5)
+    solve_steady(solver, bc, SteadyControls(max_iter=500))
+
+
+# ---------------------------------------------------------------------------------------------
+# 3. Transonic NACA 0012, M = 0.80, alpha = 0
+# ---------------------------------------------------------------------------------------------
+
+M_SHOCK = 0.80
+SHOCK_GRIDS = (40, 80, 160)
+
+
+@pytest.fixture(scope="module")
+def transonic():
+    """Converged NACA 0012 at M = 0.8 on n_chord 40/80/160 (dz0 = 0.5/n, far 20).
+
+    s_max = 25: with the default 400 the steady iteration stalls at a higher residual near the
+    sonic line (rms 3e-5); 1200 iterations fix the shock to 2e-5 chord (compared with 3000).
+    """
+    out = {}
+    for n in SHOCK_GRIDS:
+        solver, _ = _steady(_grid(n), M_SHOCK, naca4("0012"), 0.0, max_iter=1200, tol=1e-12, s_max=25.0)
+        out[n] = solver
+    return out
+
+
+def _face_velocity(solver, phi_s):
+    """u = phi_x at the xi faces between surface nodes, from the surface potential: the velocity
+    the EO flux of that face sees. Returns (x_face, u) over the chord."""
+    g = solver.grid
+    x = g.x_nodes()[:, 0]
+    on = slice(g.i_le, g.i_te + 1)
+    u = np.diff(phi_s[on]) / np.diff(x[on])
+    return g.x_faces()[g.i_le + 1 : g.i_te + 1, 0], u
+
+
+def _shock(xf, u, u_star):
+    """Shock position (u crossing u*, interpolated), and u1, u2 either side of the single EO
+    intermediate point (of the two faces straddling u*, the one nearer u*)."""
+    a = np.nonzero((u[:-1] > u_star) & (u[1:] <= u_star))[0][-1]
+    c = a + 1
+    m = c if abs(u[c] - u_star) <= abs(u[a] - u_star) else a
+    xs = xf[a] + (u[a] - u_star) / (u[a] - u[c]) * (xf[c] - xf[a])
+    return xs, u[m - 1], u[m + 1]
+
+
+def _shocks(solver):
+    up, lo = _surface_phi(solver)
+    us = solver.c.u_star
+    return _shock(*_face_velocity(solver, up), us), _shock(*_face_velocity(solver, lo), us)
+
+
+def test_transonic_shocks_at_same_place_on_both_surfaces(transonic):
+    """Symmetric flow: the interpolated shock positions agree to round-off (observed <= 2e-13
+    chord; tolerance 1e-10 chord), and the shock is a real one (u1 > u* > u2)."""
+    for n, solver in transonic.items():
+        (xu, u1, u2), (xl, _, _) = _shocks(solver)
+        assert 0.3 < xu < 0.7, (n, xu)
+        assert u1 > solver.c.u_star > u2, (n, u1, u2)
+        assert abs(xu - xl) < 1e-10, (n, xu - xl)
+
+
+def test_transonic_shock_jump_relation(transonic):
+    """TSD normal-shock relation u1 + u2 = 2 u* (notes §1.3) within 5 % of the jump u1 - u2 on the
+    two finest grids. u is the face velocity of the surface potential (the quantity the EO flux
+    uses; the node Cp of the loads averages two faces, so it carries two intermediate values and
+    is not used here).
+
+    Observed |u1 + u2 - 2u*| / (u1 - u2): 7.0 % (n = 40), 3.7 % (80), 4.1 % (160); u* = 0.2344,
+    u1 = 0.414 / 0.436, u2 = 0.068 / 0.049. The residual mismatch is physical-numerical, not a
+    conservation defect: across the 3-4 cells of the captured shock the z-flux divergence (the
+    Zierep re-expansion behind a shock on a curved wall) changes the x-flux by 0.0105 (n = 80) and
+    0.0062 (n = 160), which vanishes only slowly with h. The 5 % bound is not robust to the
+    sub-cell shock position: with uniform chord spacing (cluster 0) at n = 80 the same measure
+    gives 20 %, with cluster 0.5 11 %.
+    """
+    for n in SHOCK_GRIDS[-2:]:
+        solver = transonic[n]
+        us = solver.c.u_star
+        for xs, u1, u2 in _shocks(solver):
+            rel = abs(u1 + u2 - 2.0 * us) / (u1 - u2)
+            assert rel < 0.05, (n, xs, u1, u2, rel)
+
+
+def test_transonic_shock_position_converges(transonic):
+    """Shock position x_s/c = 0.4626, 0.4671, 0.4705 on n_chord 40/80/160: changes 0.45 %, 0.34 %
+    of chord; the two finest differ by less than 1 % chord (the bound asked for)."""
+    xs = np.array([_shocks(transonic[n])[0][0] for n in SHOCK_GRIDS])
+    assert abs(xs[-1] - xs[-2]) < 0.01, xs
+    assert abs(xs[-1] - xs[-2]) < abs(xs[-2] - xs[-3]), xs               # the change shrinks
+
+
+def _residual_and_fluxes(solver):
+    """Steady residual R [ni, nj, nk], the xi fluxes the solver used, and the z face fluxes rebuilt
+    independently from phi (same formulas as the residual kernel: interior faces, far-field faces,
+    and the mean-plane cut seen from above and below)."""
+    g = solver.grid
+    R = solver.compute_residual(1.0, TIME_SCHEMES[1], steady=True).copy()
+    Fx, Fy = solver.Fx.copy(), solver.Fy.copy()
+    p, J, M = solver.phi_p, g.J_n, solver.c.mach
+    ni, nj, nk = g.shape
+    kc = g.kc
+    hz = np.diff(g.z_p)                                    # hz[f]: node spacing across z face f
+    Fz = np.empty((ni, nj, nk + 1))
+    Fz[:, :, 1:nk] = (p[1:-1, 1:-1, 2:-1] - p[1:-1, 1:-1, 1:-2]) / (hz[None, None, 1:nk] * J[:, :, None])
+    rdx = 1.0 / (g.xi_p[2:] - g.xi_p[:-2])[:, None]
+    px_top = (p[2:, 1:-1, nk] - p[:-2, 1:-1, nk]) * rdx * J
+    px_bot = (p[2:, 1:-1, 1] - p[:-2, 1:-1, 1]) * rdx * J
+    Fz[:, :, nk] = -M * px_top / J                         # phi_z + M phi_x = 0 at the top (steady)
+    Fz[:, :, 0] = M * px_bot / J
+    above, below = Fz[:, :, kc].copy(), Fz[:, :, kc].copy()
+    wing, wake = g.surf == WING, g.surf == WAKE
+    above[wing] = (solver.wup / J)[wing]
+    below[wing] = (solver.wlo / J)[wing]
+    cut = (p[1:-1, 1:-1, kc + 1] - p[1:-1, 1:-1, kc] - solver.gam) / (hz[kc] * J)
+    above[wake] = below[wake] = cut[wake]
+    return R, Fx, Fy, Fz, above, below
+
+
+def test_x_flux_telescopes(transonic):
+    """Along every xi line (j, k), sum_i (Fx[i+1] - Fx[i]) = Fx[ni] - Fx[0]: the EO flux is one
+    value per face, so the x-part of the residual is conservative through the shock. Tolerance
+    1e-13 of sum |Fx[i+1] - Fx[i]| on the line (observed 6e-17)."""
+    solver = transonic[80]
+    solver.compute_residual(1.0, TIME_SCHEMES[1], steady=True)
+    Fx = solver.Fx
+    d = np.diff(Fx, axis=0)
+    err = np.abs(np.sum(d, axis=0) - (Fx[-1] - Fx[0]))
+    assert np.all(err <= 1e-13 * np.maximum(np.sum(np.abs(d), axis=0), 1e-300)), err.max()
+
+
+def test_residual_is_flux_divergence_and_sums_to_boundary_fluxes(transonic):
+    """Conservation check (n_chord = 80, converged transonic flow):
+
+    (a) node by node, R = dFx/dxi + dFy/deta + dFz/dzeta with Fz rebuilt from phi independently
+        of the kernel: |difference| <= 1e-12 max|dFx/dxi| (observed 2.5e-20 against 1.4e2);
+    (b) summed over the block with the cell volumes, sum R dV = sum of far-field face fluxes
+        (x, y, z faces) + the wing source sum (w- - w+) dxi dy of the cut, to 1e-12 of the gross
+        flux (observed 5e-18 against 8e-3);
+    (c) the wing source telescopes to -2 (tau(TE) - tau(LE)) = 0 for the closed NACA 0012
+        (observed 0), so the net far-field efflux equals sum R dV. It is not small
+        (-4.0e-3, all through the top and bottom faces, against a gross |flux| of 7.5e-3): the
+        steady far-field conditions are incompatible (see test_symmetric_steady_residual_converges);
+        it is reported, not bounded, here.
+    """
+    solver = transonic[80]
+    g = solver.grid
+    R, Fx, Fy, Fz, above, below = _residual_and_fluxes(solver)
+    kc = g.kc
+    rx = np.diff(Fx, axis=0) / g.dxi[:, None, None]
+    ry = np.diff(Fy, axis=1) / g.dy[None, :, None]
+    rz = np.diff(Fz, axis=2) / g.dz[None, None, :]
+    rz[:, :, kc - 1] = (below - Fz[:, :, kc - 1]) / g.dz[kc - 1]
+    rz[:, :, kc] = (Fz[:, :, kc + 1] - above) / g.dz[kc]
+    assert np.max(np.abs(R - (rx + ry + rz))) <= 1e-12 * np.max(np.abs(rx))
+
+    vol = g.dxi[:, None, None] * g.dy[None, :, None] * g.dz[None, None, :]
+    total = np.sum(R * vol)
+    bx = np.sum((Fx[-1] - Fx[0]) * g.dy[:, None] * g.dz[None, :])
+    by = np.sum((Fy[:, -1] - Fy[:, 0]) * g.dxi[:, None] * g.dz[None, :])
+    bz = np.sum((Fz[:, :, -1] - Fz[:, :, 0]) * g.dxi[:, None] * g.dy[None, :])
+    src = np.sum((below - above) * g.dxi[:, None] * g.dy[None, :])
+    gross = np.sum(np.abs(R * vol)) + abs(bx) + abs(by) + abs(bz) + abs(src)
+    assert abs(total - (bx + by + bz + src)) <= 1e-12 * gross, (total, bx, by, bz, src)
+    assert abs(src) <= 1e-14, src
+
+
+# ---------------------------------------------------------------------------------------------
+# 4. Pitching flat plate against Theodorsen, and time-step convergence
+# ---------------------------------------------------------------------------------------------
+
+M_PITCH = 0.1
+A_PITCH = np.radians(0.5)
+
+
+def _theodorsen(k, a=-0.5):
+    """cl/alpha and cm_{c/4}/alpha (e^{i omega t}, k on the semichord, axis at x/b = a)."""
+    C = hankel2(1, k) / (hankel2(1, k) + 1j * hankel2(0, k))
+    cl = np.pi * (1j * k + a * k * k) + 2.0 * np.pi * C * (1.0 + (0.5 - a) * 1j * k)
+    cm = (np.pi / 2.0) * (-(0.5 - a) * 1j * k + (1.0 / 8.0 + a * a) * k * k) \
+        + np.pi * (a + 0.5) * C * (1.0 + (0.5 - a) * 1j * k)
+    return cl, cm
+
+
+def _march_dual_time(solver, bc, motion, steps_per_cycle, n_cycles, inner_tol, max_inner=400,
+                     levels=6, s_top=10.0, time_order=2, x_ref=0.25):
+    """run_forced's march (same time levels, motion, loads and first harmonics over the last
+    cycle) with the inner iterations of each step converged by a cycled pseudo-time step:
+    BlockSolver.iterate(dt, scheme, tau=...) adds 1/(J tau) to the implicit operator only, so the
+    converged step is the same; s = J tau runs geometrically from (dz_min/2)^2 to s_top over
+    `levels` iterations (the steady ADI sequence). Inner iterations stop when the RMS residual
+    has dropped by `inner_tol` from the step's first iteration."""
+    g = solver.grid
+    sch = TIME_SCHEMES[time_order]
+    dt = 2.0 * np.pi / motion.omega / steps_per_cycle
+    taus = np.geomspace((0.5 * float(np.min(g.dz))) ** 2, s_top, levels) / float(np.max(g.J_n))
+    acc = HarmonicAccumulator(motion.omega)
+    solver.reset_history()
+    nsteps = steps_per_cycle * n_cycles
+    inner = []
+    for n in range(nsteps):
+        t = (n + 1) * dt
+        solver.begin_step()
+        q, qdot = motion(t)
+        solver.set_surface_bc(*bc.evaluate(q, qdot))
+        r0 = None
+        for m in range(max_inner):
+            info = solver.iterate(dt, sch, tau=float(taus[m % levels]))
+            if r0 is None:
+                r0 = info.rms
+            elif info.rms <= inner_tol * r0:
+                break
+        inner.append(m + 1)
+        if n >= nsteps - steps_per_cycle:
+            L = compute_loads(solver, dt, sch, x_ref=x_ref)
+            acc.add(t, q=q, cl=L.cl, cm=L.cm)
+    res = acc.result()
+    q1 = res.pop("q")[0]
+    out = {k: v / q1 for k, v in res.items()}
+    out["inner"] = np.array(inner)
+    return out
+
+
+def _pitch_case(grid, k):
+    solver, bc = _setup(grid, M_PITCH, flat_plate(), 0.0, [pitch_shape(grid, 0.25)])
+    # the steady state at alpha = 0, q = 0 is phi = 0 exactly, which is the initial state
+    motion = SinusoidalMotion(omega=2.0 * k, amplitude=np.array([A_PITCH]), mean=np.array([0.0]))
+    return solver, bc, motion
+
+
+@pytest.mark.parametrize("k", [0.1, 0.3])
+def test_pitching_flat_plate_matches_theodorsen(k):
+    """M = 0.1, pitch about c/4, 0.5 deg; acceptance 3 % in magnitude, 3 deg in phase.
+
+    Grid: n_chord = 60 with full cosine clustering at both edges (cluster 1), dz0 = 0.25/60, far
+    field 30 chords, stretch 1.12; 32 steps per cycle (BDF2), 3 cycles, harmonics over the last;
+    inner iterations converged to 1e-4 with the pseudo-time cycle (~60-70 per step).
+    Observed (TSD / Theodorsen - 1, phase difference):
+        k = 0.1: cl +0.10 % +0.03 deg, cm +2.02 % +2.11 deg
+        k = 0.3: cl +0.42 % +0.05 deg, cm +1.75 % +0.50 deg
+    The cm phase is the limiting quantity: it follows the steady aerodynamic-centre bias of the
+    discretisation, x_ac - c/4 = -0.0065, -0.0041, -0.0024, -0.0013 c on n_chord 20/40/80/160
+    (cluster 0.3, dz0 = 0.5/n: first order), which at k = 0.1, where cm is small and nearly
+    imaginary, turns into +7.9 deg (n 40), +4.6 deg (80), +2.6 deg (160, cluster 0.3); cluster 1
+    and a halved dz0 reduce it enough at n_chord = 60 within the time budget.
+    """
+    solver, bc, motion = _pitch_case(_grid(60, far=30.0, dz0=0.25 / 60, cluster=1.0), k)
+    H = _march_dual_time(solver, bc, motion, steps_per_cycle=32, n_cycles=3, inner_tol=1e-4)
+    tcl, tcm = _theodorsen(k)
+    for name, val, ref in (("cl", H["cl"][0], tcl), ("cm", H["cm"][0], tcm)):
+        mag = abs(val) / abs(ref) - 1.0
+        ph = np.degrees(np.angle(val / ref))
+        assert abs(mag) < 0.03, (name, k, mag, ph)
+        assert abs(ph) < 3.0, (name, k, mag, ph)
+
+
+def test_pitching_time_step_convergence_is_second_order():
+    """First-harmonic lift at k = 0.3 with 16, 32, 64 steps per cycle (BDF2, inner iterations
+    converged to 1e-8), n_chord = 20, far 10 (self-convergence: only dt changes), 2 cycles.
+    Observed |cl_32 - cl_16| = 5.10e-2, |cl_64 - cl_32| = 1.27e-2: order 2.01 (bound 1.8).
+    With run_forced instead (max_inner 30, inner_tol 1e-8, never reached) the differences are
+    0.184 and 0.205: no convergence in dt, the inner-iteration error dominates."""
+    cls = []
+    for spc in (16, 32, 64):
+        solver, bc, motion = _pitch_case(_grid(20, far=10.0), 0.3)
+        H = _march_dual_time(solver, bc, motion, steps_per_cycle=spc, n_cycles=2, inner_tol=1e-8)
+        cls.append(H["cl"][0])
+    d1, d2 = abs(cls[1] - cls[0]), abs(cls[2] - cls[1])
+    order = np.log2(d1 / d2)
+    assert order >= 1.8, (cls, order)
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "run_forced has no pseudo-time step: at the physical s = J dt^2/(A c_tt) the AF inner "
+    "iteration is nearly stationary for modes stiff in both xi and zeta (the leading-edge nodes), "
+    "the RMS residual falls by < 10x in 30 iterations and inner_tol is never reached; at "
+    "n_chord 40, k = 0.3 this leaves cl +4.7 % / +0.5 deg and cm +0.5 % / +8.7 deg against "
+    "+0.37 % / -0.15 deg and +0.55 % / +2.34 deg with converged inner iterations"))
+def test_run_forced_inner_iterations_reach_tolerance():
+    solver, bc, motion = _pitch_case(_grid(40, far=30.0), 0.3)
+    h = run_forced(solver, bc, motion, steps_per_cycle=64, n_cycles=1, n_harmonic_cycles=1,
+                   time_order=2, max_inner=30, inner_tol=1e-4)
+    assert max(h.inner[8:]) < 30, h.inner
