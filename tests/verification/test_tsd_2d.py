@@ -21,6 +21,20 @@ from aerotsd.tsd.march import SinusoidalMotion, SteadyControls, run_forced, solv
 from aerotsd.tsd.solver import BlockSolver, SolverDivergence
 
 
+@pytest.fixture(scope="module", autouse=True)
+def _one_numba_thread():
+    """Run this module's kernels on one thread. Quasi-2-D blocks have nj = 1, so the kernels that
+    are parallel over j are serial anyway, and on the shared 2-core machine the others lose more
+    to thread hand-offs than they gain: the file took 7.4 min with 2 threads at load ~5 and 35 s
+    with one. Results do not depend on the thread count (no reductions across threads)."""
+    import numba
+
+    n = numba.get_num_threads()
+    numba.set_num_threads(1)
+    yield
+    numba.set_num_threads(n)
+
+
 def _one(y):
     return np.ones_like(y)
 
