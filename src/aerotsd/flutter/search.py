@@ -1,0 +1,503 @@
+"""Flutter search from coupled time responses (seed section II.B): damping versus speed, zero crossing.
+
+At one Mach number and density the flutter speed is the speed at which the least damped
+aeroelastic mode has zero damping. Each speed is one coupled time response
+(:func:`~aerotsd.aeroelastic.coupling.aeroelastic_response`) started from the converged steady
+flow with an initial modal velocity; the modes of the generalised-coordinate histories are
+identified by a multi-channel matrix pencil, and the critical (least damped) one is kept.
+
+Why the steady flow is computed once: in c_r/U time units and with the surface condition
+w = f_x + f_t (seed eq. 1-2) the steady TSD problem at fixed Mach number does not contain U;
+only the generalised forces (q_inf = rho U^2 / 2) and the structural time scale (dt_s = dt c_r / U)
+change with the speed. :class:`FlutterProblem` converges it once and restores the saved flow
+state (phi, wake jump Gamma and every time level) before every response.
+
+Time step and record length (:meth:`FlutterProblem.time_step`): the structural step is
+``dt_s = 1 / (steps_per_period f_max)`` seconds, ``f_max`` the highest in-vacuo frequency of the
+modes kept, i.e. ``dt = dt_s U / c_r`` in c_r/U; the record is ``periods / f_min`` seconds
+(``f_min`` the lowest in-vacuo frequency; a bending-torsion flutter mode lies above it, so it gets
+at least that many periods). The number of steps ``periods * steps_per_period * f_max / f_min`` is
+independent of the speed and the Mach number.
+
+Reference quantities (data file header ``data/agard445/flutter_experiment.csv``):
+flutter speed index ``fsi = V / (b_s omega_alpha sqrt(mu))``, frequency ratio
+``omega_f / omega_alpha``, b_s = 0.27935 m, omega_alpha = 239.3 rad/s.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import re
+import time as _time
+from dataclasses import dataclass, field
+from importlib import resources
+
+import numpy as np
+
+from ..aeroelastic.coupling import AeroelasticHistory, SplinedModes, aeroelastic_response, spline_modes
+from ..tsd.boundary import SurfaceCondition
+from ..tsd.solver import SolverDivergence
+from .identify import IdentificationError, IdentifiedMode, logarithmic_decrement
+
+__all__ = [
+    "ResponseSettings", "FlutterProblem", "DampingSample", "FlutterPoint", "FlutterSearchError",
+    "response_damping", "find_flutter", "find_zero_crossing", "identify_coupled_modes",
+    "flutter_speed_index", "frequency_ratio", "load_experiment", "B_S", "OMEGA_ALPHA",
+]
+
+
+# ---- the experiment table -----------------------------------------------------------------------
+
+def _experiment_file():
+    return resources.files("aerotsd").joinpath("data", "agard445", "flutter_experiment.csv")
+
+
+def _header_constants() -> tuple[float, float]:
+    text = _experiment_file().read_text()
+    b = re.search(r"b_s\s*=\s*([0-9.eE+-]+)\s*m", text)
+    w = re.search(r"omega_alpha\s*=\s*([0-9.eE+-]+)\s*rad/s", text)
+    if not (b and w):
+        raise ValueError("data/agard445/flutter_experiment.csv: header must state 'b_s = ... m' and "
+                         "'omega_alpha = ... rad/s'")
+    return float(b.group(1)), float(w.group(1))
+
+
+#: reference semichord b_s (m) and torsion frequency omega_alpha (rad/s) of the AGARD 445.6 FSI
+B_S, OMEGA_ALPHA = _header_constants()
+
+
+def load_experiment() -> list[dict]:
+    """Rows of ``flutter_experiment.csv`` as dicts of floats (SI: kg/m^3, m/s; fsi, freq_ratio, mu)."""
+    with _experiment_file().open() as fh:
+        rows = [r for r in csv.reader(fh) if r and not r[0].lstrip().startswith("#")]
+    head = [h.strip() for h in rows[0]]
+    return [dict(zip(head, map(float, r))) for r in rows[1:]]
+
+
+def flutter_speed_index(velocity, mass_ratio, b_s: float = B_S, omega_alpha: float = OMEGA_ALPHA):
+    """V / (b_s omega_alpha sqrt(mu)); V in m/s, b_s in m, omega_alpha in rad/s."""
+    return np.asarray(velocity, float) / (b_s * omega_alpha * np.sqrt(np.asarray(mass_ratio, float)))
+
+
+def frequency_ratio(frequency_hz, omega_alpha: float = OMEGA_ALPHA):
+    """omega_f / omega_alpha with omega_f = 2 pi f (f in Hz, omega_alpha in rad/s)."""
+    return 2.0 * math.pi * np.asarray(frequency_hz, float) / omega_alpha
+
+
+# ---- results ------------------------------------------------------------------------------------
+
+class FlutterSearchError(RuntimeError):
+    """No flutter point: no zero crossing within the bracket limit, a diverged response, or no mode."""
+
+    def __init__(self, message: str, samples=()):
+        super().__init__(message)
+        self.samples = list(samples)
+
+
+@dataclass
+class DampingSample:
+    """One coupled response at one speed and the critical mode identified in it.
+
+    velocity (m/s); damping_ratio and frequency_hz of the critical (least damped) mode;
+    modes: all aeroelastic modes kept (IdentifiedMode, amplitude = largest normalised residue over
+    the generalised coordinates); history: the response; dt in c_r/U, dt_s in s;
+    log_decrement_damping: cross-check on the coordinate the critical mode dominates (None if no
+    coordinate is dominated by it); error: set when the response failed (damping is then NaN).
+    """
+
+    velocity: float
+    damping_ratio: float
+    frequency_hz: float
+    modes: tuple = ()
+    history: AeroelasticHistory | None = None
+    dt: float = math.nan
+    dt_s: float = math.nan
+    n_steps: int = 0
+    wall_time_s: float = 0.0
+    log_decrement_damping: float | None = None
+    error: str | None = None
+
+
+@dataclass
+class FlutterPoint:
+    """Flutter point at one Mach number and density.
+
+    flutter_speed_m_s, flutter_frequency_hz: zero of the critical damping, linearly interpolated
+    between the two closest samples of opposite sign; fsi = V / (b_s omega_alpha sqrt(mu)) (NaN
+    without a mass ratio); freq_ratio = omega_f / omega_alpha; samples: every response, in the order
+    computed. status "ok" or "failed" (then message says why and the speed is NaN).
+    """
+
+    mach: float
+    density: float
+    mass_ratio: float | None
+    flutter_speed_m_s: float
+    flutter_frequency_hz: float
+    fsi: float
+    freq_ratio: float
+    samples: list = field(default_factory=list)
+    status: str = "ok"
+    message: str = ""
+    structural_g: float = 0.0
+    wall_time_s: float = 0.0
+    steady_wall_time_s: float = 0.0
+
+
+# ---- identification -----------------------------------------------------------------------------
+
+def identify_coupled_modes(q: np.ndarray, dt_s: float, *, order: int, skip_fraction: float = 0.1,
+                           min_amplitude: float = 0.02, f_range: tuple[float, float] = (0.0, math.inf),
+                           max_samples: int = 2000):
+    """Modes common to all generalised coordinates by a multi-channel matrix pencil.
+
+    The single-signal pencil of :func:`~aerotsd.flutter.identify.matrix_pencil` (Hua & Sarkar
+    1990) with the Hankel matrices of the channels stacked (same poles in every channel): each
+    coordinate ``q[:, r]`` (after the first ``skip_fraction`` of the record, the start-up transient)
+    is scaled by its largest magnitude, the stacked Hankel matrix (pencil L = N/3) is reduced to
+    its ``order`` dominant right singular vectors, the poles are the eigenvalues of pinv(V1) V2 and
+    the residues follow per channel by least squares.
+
+    q : (n_steps, n_modes) generalised coordinates; dt_s : sample interval (s).
+    Kept: oscillatory poles whose normalised amplitude (2 |R|, largest over the channels) is at
+    least ``min_amplitude`` and whose frequency lies in ``f_range`` (Hz).
+    Returns (modes sorted by frequency, amplitudes (n_kept, n_channels) normalised).
+    """
+    q = np.asarray(q, float)
+    if q.ndim == 1:
+        q = q[:, None]
+    n0 = int(skip_fraction * q.shape[0])
+    y = q[n0:]
+    k = max(1, int(math.ceil(y.shape[0] / max_samples)))
+    y, dt = y[::k], dt_s * k
+    N, nc = y.shape
+    if not np.all(np.isfinite(y)):
+        raise IdentificationError("q: contains NaN or inf")
+    L = N // 3
+    if L < order + 1 or N - L < order:
+        raise IdentificationError(f"q: {N} samples are too few for model order {order}")
+    scale = np.max(np.abs(y), axis=0)
+    scale[scale == 0.0] = 1.0
+    yn = y / scale
+    H = np.vstack([np.lib.stride_tricks.sliding_window_view(yn[:, c], L + 1)[:N - L] for c in range(nc)])
+    _, _, Vh = np.linalg.svd(H, full_matrices=False)
+    V = Vh[:order].conj().T
+    z = np.linalg.eigvals(np.linalg.pinv(V[:-1]) @ V[1:])
+    z = z[np.abs(z) > 0]
+    s = np.log(z.astype(complex)) / dt
+    Z = z[None, :] ** np.arange(N)[:, None]
+    R, *_ = np.linalg.lstsq(Z, yn.astype(complex), rcond=None)    # (n_poles, n_channels)
+    modes, amps = [], []
+    for sk, rk in zip(s, R):
+        if sk.imag <= 1e-9 / dt:
+            continue                                               # real pole or the conjugate twin
+        a = 2.0 * np.abs(rk)
+        w = abs(sk)
+        f = w / (2 * math.pi)
+        if a.max() < min_amplitude or not f_range[0] <= f <= f_range[1]:
+            continue
+        c = int(np.argmax(a))
+        modes.append(IdentifiedMode(frequency_hz=f, omega_rad_s=w, damped_frequency_hz=sk.imag / (2 * math.pi),
+                                    damping_ratio=-sk.real / w, decay_rate=float(sk.real), amplitude=float(a.max()),
+                                    phase_rad=float(np.angle(rk[c]))))
+        amps.append(a)
+    order_ = np.argsort([m.frequency_hz for m in modes])
+    return tuple(modes[i] for i in order_), (np.array([amps[i] for i in order_]) if amps else np.zeros((0, nc)))
+
+
+# ---- the problem at one Mach number -------------------------------------------------------------
+
+@dataclass
+class ResponseSettings:
+    """How each coupled response is run and analysed.
+
+    steps_per_period : flow (and structural) steps per period of the highest in-vacuo mode kept.
+    periods : record length in periods of the lowest in-vacuo mode.
+    max_inner, inner_tol, q_tol, time_order, integrator : passed to ``aeroelastic_response``.
+    perturbation : initial velocity of mode ``excite_mode`` (1-based) such that, undamped, its
+        largest normal deflection would reach ``perturbation`` root chords.
+    skip_fraction : start of the record left out of the identification (start-up transient).
+    extra_order : poles beyond 2 per structural mode in the pencil (aerodynamic lags, transients).
+    min_amplitude : smallest normalised modal amplitude accepted as an aeroelastic mode.
+    """
+
+    steps_per_period: int = 24
+    periods: float = 3.0
+    max_inner: int = 4
+    inner_tol: float = 1e-3
+    q_tol: float = 1e-6
+    time_order: int = 2
+    integrator: str = "state_transition"
+    perturbation: float = 1e-4
+    excite_mode: int = 1
+    skip_fraction: float = 0.1
+    extra_order: int = 2
+    min_amplitude: float = 0.02
+
+
+_STATE_ARRAYS = ("phi_p", "phit_p", "phitt_p", "gam", "gkap", "wup", "wlo", "phi_up", "phi_lo")
+_STATE_LISTS = ("hist", "gam_hist")
+
+
+def _save_state(solver) -> dict:
+    st = {k: getattr(solver, k).copy() for k in _STATE_ARRAYS}
+    st.update({k: [a.copy() for a in getattr(solver, k)] for k in _STATE_LISTS})
+    st["step_count"] = solver.step_count
+    return st
+
+
+def _restore_state(solver, st: dict) -> None:
+    for k in _STATE_ARRAYS:
+        getattr(solver, k)[...] = st[k]
+    for k in _STATE_LISTS:
+        for a, b in zip(getattr(solver, k), st[k]):
+            a[...] = b
+    solver.step_count = st["step_count"]
+
+
+class FlutterProblem:
+    """One Mach number and density: converged steady flow (saved), splined modes, settings.
+
+    Build with :meth:`from_case` (geometry -> grid -> steady solve) or :meth:`from_run` (an
+    already converged :class:`~aerotsd.run.RunResult`). ``model`` is the structural
+    :class:`~aerotsd.structure.ModalModel` with its damping already set (``with_damping``).
+    density in kg/m^3; mass_ratio (optional) only enters the flutter speed index.
+    """
+
+    def __init__(self, run, model, *, density: float, mass_ratio: float | None = None,
+                 settings: ResponseSettings | None = None, x0: float | None = None):
+        self.run = run
+        self.solver = run.solver
+        self.grid = run.grid
+        self.c_ref = float(run.c_ref)
+        self.mach = float(run.solver.c.mach)
+        self.density = float(density)
+        self.mass_ratio = None if mass_ratio is None else float(mass_ratio)
+        self.settings = settings or ResponseSettings()
+        self.model = model.to_si()
+        if x0 is None:
+            surf = getattr(run, "surface", None)
+            x0 = float(surf.planform.x_le[0]) if surf is not None else 0.0
+        self.modes: SplinedModes = spline_modes(self.model, self.grid, self.c_ref, x0)
+        bc = SurfaceCondition(self.grid, run.bc.base_up, run.bc.base_lo, 0.0, self.modes.shapes)
+        bc.base_up, bc.base_lo = run.bc.base_up.copy(), run.bc.base_lo.copy()   # static slopes, alpha included
+        self.bc = bc
+        self._state = _save_state(self.solver)
+        s = self.settings
+        m = s.excite_mode - 1
+        if not 0 <= m < self.model.n_modes:
+            raise ValueError(f"excite_mode: must be in 1..{self.model.n_modes}; got {s.excite_mode}")
+        peak = float(np.max(np.abs(self.model.component("T3")[m])))
+        self.q0dot = np.zeros(self.model.n_modes)
+        self.q0dot[m] = self.model.omegas[m] * s.perturbation * self.c_ref / peak     # 1/s
+        self.steady_wall_time_s = float(getattr(run, "stats", {}).get("wall_time_s", 0.0))
+
+    @classmethod
+    def from_run(cls, run, model, **kw) -> "FlutterProblem":
+        """From a prepared and executed (steady-converged) RunResult."""
+        if getattr(run, "error", None):
+            raise FlutterSearchError(f"steady solution failed: {run.error}")
+        return cls(run, model, **kw)
+
+    @classmethod
+    def from_case(cls, case, model, *, base_dir=None, log=None, **kw) -> "FlutterProblem":
+        """Prepare and converge the steady flow of ``case`` (an :class:`aerotsd.io.case.Case`)."""
+        from ..run import execute, prepare
+
+        run = execute(prepare(case, base_dir), log=log)
+        return cls.from_run(run, model, **kw)
+
+    def restore(self) -> None:
+        """Put the saved steady flow state back into the solver."""
+        _restore_state(self.solver, self._state)
+
+    def time_step(self, velocity: float) -> tuple[float, float, int]:
+        """(dt in c_r/U, dt_s in s, number of steps) for ``velocity`` (m/s); see the module docstring."""
+        f = self.model.frequencies_hz
+        s = self.settings
+        dt_s = 1.0 / (s.steps_per_period * float(f.max()))
+        n = int(math.ceil(s.periods * s.steps_per_period * float(f.max() / f.min())))
+        return dt_s * velocity / self.c_ref, dt_s, n
+
+    def response(self, velocity: float, log=None) -> AeroelasticHistory:
+        """Coupled response at ``velocity`` (m/s) from the restored steady state."""
+        dt, _, n = self.time_step(velocity)
+        s = self.settings
+        self.restore()
+        return aeroelastic_response(self.solver, self.bc, self.modes, self.model, velocity=velocity,
+                                    density=self.density, c_ref=self.c_ref, dt=dt, n_steps=n, q0dot=self.q0dot,
+                                    integrator=s.integrator, time_order=s.time_order, max_inner=s.max_inner,
+                                    inner_tol=s.inner_tol, q_tol=s.q_tol, log=log)
+
+
+def response_damping(problem: FlutterProblem, velocity: float, log=None) -> DampingSample:
+    """Run one response at ``velocity`` (m/s) and return its critical (least damped) mode.
+
+    A diverged flow solution or an unidentifiable record gives a sample with NaN damping and
+    ``error`` set (no exception).
+    """
+    s = problem.settings
+    dt, dt_s, n = problem.time_step(velocity)
+    t0 = _time.perf_counter()
+    smp = DampingSample(velocity=float(velocity), damping_ratio=math.nan, frequency_hz=math.nan, dt=dt, dt_s=dt_s,
+                        n_steps=n)
+    try:
+        h = problem.response(velocity)
+    except SolverDivergence as exc:
+        smp.error = f"flow diverged: {exc}"
+        smp.wall_time_s = _time.perf_counter() - t0
+        return smp
+    smp.history, smp.wall_time_s = h, _time.perf_counter() - t0
+    f = problem.model.frequencies_hz
+    q = h.arrays()["q"]
+    try:
+        modes, amps = identify_coupled_modes(q, dt_s, order=2 * problem.model.n_modes + s.extra_order,
+                                             skip_fraction=s.skip_fraction, min_amplitude=s.min_amplitude,
+                                             f_range=(0.2 * f.min(), 2.0 * f.max()))
+        if not modes:
+            raise IdentificationError("no oscillatory mode above the amplitude threshold")
+    except IdentificationError as exc:
+        smp.error = f"identification failed: {exc}"
+        return smp
+    k = int(np.argmin([m.damping_ratio for m in modes]))
+    crit = modes[k]
+    smp.modes, smp.damping_ratio, smp.frequency_hz = modes, crit.damping_ratio, crit.frequency_hz
+    # cross-check: log decrement on the coordinate the critical mode dominates (>= 90 % of its modal amplitude)
+    share = amps[k] / np.maximum(amps.sum(axis=0), 1e-300)
+    c = int(np.argmax(share))
+    if share[c] >= 0.9:
+        try:
+            n0 = int(s.skip_fraction * q.shape[0])
+            smp.log_decrement_damping = logarithmic_decrement(q[n0:, c], dt_s).modes[0].damping_ratio
+        except IdentificationError:
+            pass
+    if log:
+        ld = "" if smp.log_decrement_damping is None else f" (log dec {smp.log_decrement_damping:+.4f})"
+        log(f"  M {problem.mach:.3f}  V {velocity:7.2f} m/s: critical mode {crit.frequency_hz:6.2f} Hz, "
+            f"damping {crit.damping_ratio:+.4f}{ld}; {n} steps, {smp.wall_time_s:.1f} s")
+    return smp
+
+
+# ---- bracketing and refinement ------------------------------------------------------------------
+
+def find_zero_crossing(func, x_guess: float, *, growth: float = 1.1, max_bracket: int = 8, f_tol: float = 1e-3,
+                       x_rtol: float = 5e-3, max_evals: int = 14, x_min: float = 0.0):
+    """Zero of a function positive below and negative above its root (damping versus speed).
+
+    ``func(x) -> float`` (NaN for a failed evaluation). Bracket: from ``x_guess`` step
+    geometrically by ``growth`` upwards while func > 0 (downwards while func < 0), at most
+    ``max_bracket`` steps. Refinement: regula falsi with the Illinois modification on the
+    bracket until the new value has |func| < ``f_tol`` or the bracket is narrower than
+    ``x_rtol`` (relative). The root returned is the linear interpolation between the two
+    closest evaluations of opposite sign. Returns (root, evaluations [(x, f)]); raises
+    :class:`FlutterSearchError` (with the evaluations) if no sign change or a failed evaluation.
+    """
+    evals: list[tuple[float, float]] = []
+
+    def ev(x):
+        v = float(func(x))
+        evals.append((float(x), v))
+        if not math.isfinite(v):
+            raise FlutterSearchError(f"evaluation at {x:.6g} failed", evals)
+        return v
+
+    a, fa = float(x_guess), ev(x_guess)
+    if fa == 0.0:
+        return a, evals
+    up = fa > 0.0
+    for _ in range(max_bracket):
+        b = a * growth if up else a / growth
+        if b <= x_min:
+            raise FlutterSearchError(f"no zero crossing above {x_min:.6g}", evals)
+        fb = ev(b)
+        if (fb > 0.0) != (fa > 0.0) or fb == 0.0:
+            break
+        a, fa = b, fb
+    else:
+        lo, hi = sorted((x_guess, a))
+        raise FlutterSearchError(f"no zero crossing between {lo:.6g} and {hi:.6g} after {max_bracket} steps "
+                                 f"(factor {growth})", evals)
+    if fb == 0.0:
+        return b, evals
+    # regula falsi (Illinois) on [a, b], fa, fb of opposite sign
+    fa_w, fb_w, side = fa, fb, 0
+    while len(evals) < max_evals:
+        if abs(b - a) <= x_rtol * min(abs(a), abs(b)):
+            break
+        c = (a * fb_w - b * fa_w) / (fb_w - fa_w)
+        fc = ev(c)
+        if abs(fc) < f_tol or fc == 0.0:
+            break
+        if (fc > 0.0) == (fb > 0.0):
+            b, fb, fb_w = c, fc, fc
+            if side == -1:
+                fa_w *= 0.5
+            side = -1
+        else:
+            a, fa, fa_w = c, fc, fc
+            if side == 1:
+                fb_w *= 0.5
+            side = 1
+    return _interpolated_root(evals), evals
+
+
+def _interpolated_root(evals, values=None):
+    """Zero of the linear interpolant between the closest pair of opposite-sign evaluations;
+    ``values`` (same order) are interpolated at it too. Returns root or (root, value)."""
+    xs = np.array([e[0] for e in evals])
+    fs = np.array([e[1] for e in evals])
+    ok = np.isfinite(fs)
+    best, pair = math.inf, None
+    for i in np.flatnonzero(ok & (fs > 0)):
+        for j in np.flatnonzero(ok & (fs <= 0)):
+            d = abs(xs[i] - xs[j])
+            if d < best:
+                best, pair = d, (i, j)
+    if pair is None:
+        raise FlutterSearchError("no pair of evaluations of opposite sign", evals)
+    i, j = pair
+    w = fs[i] / (fs[i] - fs[j])
+    x = xs[i] + w * (xs[j] - xs[i])
+    if values is None:
+        return float(x)
+    v = np.asarray(values, float)
+    return float(x), float(v[i] + w * (v[j] - v[i]))
+
+
+def find_flutter(problem: FlutterProblem, v_guess: float, *, growth: float = 1.1, max_bracket: int = 8,
+                 damping_tol: float = 1e-3, speed_rtol: float = 5e-3, max_samples: int = 14,
+                 b_s: float = B_S, omega_alpha: float = OMEGA_ALPHA, structural_g: float | None = None,
+                 log=None) -> FlutterPoint:
+    """Flutter point of ``problem`` by :func:`find_zero_crossing` on the critical damping(V).
+
+    v_guess (m/s) starts the bracket (expanded by ``growth`` per step, ``max_bracket`` steps);
+    refined to |damping| < ``damping_tol`` or a bracket narrower than ``speed_rtol``.
+    b_s (m) and omega_alpha (rad/s) define fsi and freq_ratio (defaults: the data file header).
+    Raises :class:`FlutterSearchError` (its ``samples`` hold the responses) when there is no point.
+    """
+    t0 = _time.perf_counter()
+    samples: list[DampingSample] = []
+
+    def damping(v):
+        smp = response_damping(problem, v, log=log)
+        samples.append(smp)
+        if smp.error and log:
+            log(f"  M {problem.mach:.3f}  V {v:7.2f} m/s: {smp.error}")
+        return smp.damping_ratio
+
+    try:
+        find_zero_crossing(damping, v_guess, growth=growth, max_bracket=max_bracket, f_tol=damping_tol,
+                           x_rtol=speed_rtol, max_evals=max_samples)
+    except FlutterSearchError as exc:
+        bad = [s for s in samples if s.error]
+        msg = str(exc).replace("evaluation at", "response at") + (f": {bad[-1].error}" if bad else "")
+        raise FlutterSearchError(f"M = {problem.mach}: {msg}", samples) from None
+    ev = [(s.velocity, s.damping_ratio) for s in samples]
+    V, f = _interpolated_root(ev, [s.frequency_hz for s in samples])
+    g = structural_g if structural_g is not None else float(2.0 * np.max(problem.model.damping_ratios))
+    mu = problem.mass_ratio
+    return FlutterPoint(mach=problem.mach, density=problem.density, mass_ratio=mu, flutter_speed_m_s=V,
+                        flutter_frequency_hz=f,
+                        fsi=float(flutter_speed_index(V, mu, b_s, omega_alpha)) if mu else math.nan,
+                        freq_ratio=float(frequency_ratio(f, omega_alpha)), samples=samples, structural_g=g,
+                        wall_time_s=_time.perf_counter() - t0, steady_wall_time_s=problem.steady_wall_time_s)
