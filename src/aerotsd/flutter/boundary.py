@@ -1,0 +1,252 @@
+"""Flutter boundary of a flutter case: every point searched, CSV + plots + HDF5 of every response.
+
+Mach points run in parallel processes (``concurrent.futures.ProcessPoolExecutor``, spawn start:
+numba's thread pool does not survive a fork) with ``os.cpu_count() // workers`` numba threads
+each; ``workers = 1`` runs in this process. A point that fails (steady or unsteady divergence,
+no zero crossing within the bracket limit) is written as ``status = failed`` with the reason and
+the other points still run.
+
+Outputs in OUTDIR: ``flutter_boundary.csv`` (columns ``mach,fsi,freq_ratio,flutter_speed_m_s,
+flutter_frequency_hz,mass_ratio`` then status, density, the experiment and the errors),
+``damping_M0.960.png`` per Mach, ``flutter_boundary.png`` (FSI and frequency ratio against Mach
+with the experiment) and ``flutter.h5`` (resolved case, every sample's histories).
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import os
+import tempfile
+import time as _time
+from concurrent.futures import ProcessPoolExecutor
+from multiprocessing import get_context
+from pathlib import Path
+
+import numpy as np
+
+from .search import (DampingSample, FlutterPoint, FlutterProblem, FlutterSearchError, ResponseSettings, find_flutter,
+                     load_experiment)
+
+__all__ = ["CSV_COLUMNS", "load_structure", "solve_point", "run_flutter_case", "write_boundary_csv",
+           "write_flutter_h5", "read_boundary_csv"]
+
+#: the leading columns of flutter_boundary.csv, in this order
+CSV_COLUMNS = ("mach", "fsi", "freq_ratio", "flutter_speed_m_s", "flutter_frequency_hz", "mass_ratio")
+_EXTRA_COLUMNS = ("status", "density_kg_m3", "fsi_experiment", "fsi_error_pct", "freq_ratio_experiment",
+                  "freq_ratio_error_pct", "flutter_speed_experiment_m_s", "structural_g", "n_samples",
+                  "wall_time_s", "mean_response_time_s", "message")
+
+
+def load_structure(spec, base_dir: Path | None = None):
+    """The :class:`~aerotsd.structure.ModalModel` of a ``structure`` section, damping set from g."""
+    from ..structure import compute_modes, read_f06_modes, read_modal_hdf5, read_modes_csv
+    from ..structure.agard445 import cupydo_modes, write_agard445_deck
+
+    base = Path(base_dir) if base_dir is not None else Path.cwd()
+    modes = None if spec.modes is None else [m - 1 for m in spec.modes]
+    if spec.source == "cupydo":
+        model = cupydo_modes()
+    elif spec.source == "agard_plate":
+        p = spec.plate
+        with tempfile.TemporaryDirectory(prefix="aerotsd_plate_") as tmp:
+            deck = write_agard445_deck(Path(tmp) / "agard445_plate.bdf", p.n_chord, p.n_span, n_modes=p.n_modes,
+                                       material=p.material)
+            model = compute_modes(deck, workdir=Path(tmp) / "run")
+        modes = modes if modes is not None else list(range(min(4, model.n_modes)))
+    else:
+        path = base / spec.source
+        suffix = path.suffix.lower()
+        if suffix in (".h5", ".hdf5"):
+            model = read_modal_hdf5(path)
+        elif suffix == ".csv":
+            model = read_modes_csv(path, generalized_masses=spec.generalized_masses,
+                                   frequencies_hz=spec.frequencies_hz,
+                                   generalized_stiffnesses=spec.generalized_stiffnesses,
+                                   length_unit=spec.length_unit, mass_unit=spec.mass_unit)
+        else:
+            model = read_f06_modes(path, bdf_path=base / spec.bdf, length_unit=spec.length_unit,
+                                   mass_unit=spec.mass_unit)
+    if modes is not None:
+        if max(modes) >= model.n_modes:
+            raise ValueError(f"structure.modes: mode {max(modes) + 1} requested, the model has {model.n_modes}")
+        model = model.select(modes)
+    return model.with_damping(structural_g=spec.structural_g)
+
+
+def _settings(f) -> ResponseSettings:
+    return ResponseSettings(steps_per_period=f.steps_per_period, periods=f.periods, max_inner=f.max_inner,
+                            inner_tol=f.inner_tol, q_tol=f.q_tol, time_order=f.time_order, integrator=f.integrator,
+                            perturbation=f.perturbation, excite_mode=f.excite_mode, skip_fraction=f.skip_fraction)
+
+
+def _set_threads(n: int | None) -> None:
+    if n:
+        import numba
+
+        numba.set_num_threads(max(1, min(int(n), numba.config.NUMBA_NUM_THREADS)))
+
+
+def solve_point(case, base_dir, point, model, *, threads: int | None = None, verbose: bool = True) -> FlutterPoint:
+    """Steady solve + flutter search of one point; never raises: failures give status "failed"."""
+    _set_threads(threads)
+    log = (lambda s: print(s, flush=True)) if verbose else None
+    t0 = _time.perf_counter()
+    f = case.flutter
+    s = case.structure
+    try:
+        x0 = None if s.x0 is None else s.x0
+        prob = FlutterProblem.from_case(case.steady_case(point.mach), model, base_dir=base_dir, density=point.density,
+                                        mass_ratio=point.mass_ratio, settings=_settings(f), x0=x0)
+        if log:
+            st = prob.run.steady
+            log(f"M {point.mach:.3f}: steady {st.iterations} iterations ({prob.steady_wall_time_s:.1f} s, "
+                f"converged {st.converged}); dt {prob.time_step(point.velocity_guess)[0]:.3f} c_r/U, "
+                f"{prob.time_step(point.velocity_guess)[2]} steps per response")
+        fp = find_flutter(prob, point.velocity_guess, growth=f.growth, max_bracket=f.max_bracket,
+                          damping_tol=f.damping_tol, speed_rtol=f.speed_rtol, max_samples=f.max_samples,
+                          b_s=f.b_s, omega_alpha=f.omega_alpha, structural_g=s.structural_g, log=log)
+    except Exception as exc:   # noqa: BLE001 -- one failed point must not stop the others
+        samples = getattr(exc, "samples", [])
+        fp = FlutterPoint(mach=point.mach, density=point.density, mass_ratio=point.mass_ratio,
+                          flutter_speed_m_s=math.nan, flutter_frequency_hz=math.nan, fsi=math.nan,
+                          freq_ratio=math.nan, samples=samples, status="failed",
+                          message=f"{type(exc).__name__}: {exc}", structural_g=s.structural_g)
+        if log:
+            log(f"M {point.mach:.3f}: FAILED: {fp.message}")
+    fp.wall_time_s = _time.perf_counter() - t0
+    if log and fp.status == "ok":
+        log(f"M {point.mach:.3f}: flutter at {fp.flutter_speed_m_s:.2f} m/s, {fp.flutter_frequency_hz:.2f} Hz, "
+            f"FSI {fp.fsi:.4f}, freq. ratio {fp.freq_ratio:.4f} ({len(fp.samples)} responses, {fp.wall_time_s:.0f} s)")
+    return fp
+
+
+def _experiment_row(mach):
+    for r in load_experiment():
+        if abs(r["mach"] - mach) <= 5e-4:
+            return r
+    return None
+
+
+def _fmt(v):
+    if v is None:
+        return "nan"
+    if isinstance(v, str):
+        return v
+    return "nan" if not math.isfinite(v) else f"{v:.6g}"
+
+
+def write_boundary_csv(points: list[FlutterPoint], path: Path) -> Path:
+    """flutter_boundary.csv: CSV_COLUMNS first, then status, experiment (table row at the same Mach) and errors %."""
+    path = Path(path)
+    with path.open("w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(CSV_COLUMNS + _EXTRA_COLUMNS)
+        for p in points:
+            e = _experiment_row(p.mach)
+            fe = e["fsi"] if e else math.nan
+            re_ = e["freq_ratio"] if e else math.nan
+            rt = [s.wall_time_s for s in p.samples if s.history is not None]
+            w.writerow([_fmt(v) for v in (
+                p.mach, p.fsi, p.freq_ratio, p.flutter_speed_m_s, p.flutter_frequency_hz, p.mass_ratio, p.status,
+                p.density, fe, 100.0 * (p.fsi / fe - 1.0), re_, 100.0 * (p.freq_ratio / re_ - 1.0),
+                e["velocity_m_s"] if e else math.nan, p.structural_g, float(len(p.samples)), p.wall_time_s,
+                float(np.mean(rt)) if rt else math.nan)] + [p.message.replace("\n", " ")])
+    return path
+
+
+def read_boundary_csv(path) -> list[dict]:
+    """Rows of flutter_boundary.csv; numbers as floats (NaN for a failed point), text as str."""
+    with Path(path).open() as fh:
+        rows = list(csv.DictReader(fh))
+    out = []
+    for r in rows:
+        d = {}
+        for k, v in r.items():
+            try:
+                d[k] = float(v)
+            except ValueError:
+                d[k] = v
+        out.append(d)
+    return out
+
+
+def write_flutter_h5(points: list[FlutterPoint], path: Path, case=None) -> Path:
+    """flutter.h5: /M0.960/attrs (the flutter point), /M0.960/sample_00/{t, q, qdot, Q, CL, inner} with the
+    sample's velocity, damping, frequency, time step and identified modes (velocity m/s, t s, q per mode)."""
+    import h5py
+
+    from .. import __version__
+
+    path = Path(path)
+    with h5py.File(path, "w") as f:
+        f.attrs["aerotsd_version"] = __version__
+        f.attrs["units"] = "velocity m/s, density kg/m^3, frequency Hz, t s, q generalised coordinates (m/m)"
+        if case is not None:
+            from ..io.flutter_case import flutter_case_to_yaml
+
+            f.attrs["case_yaml"] = flutter_case_to_yaml(case)
+        for p in points:
+            g = f.create_group(f"M{p.mach:.3f}")
+            for k in ("mach", "density", "flutter_speed_m_s", "flutter_frequency_hz", "fsi", "freq_ratio",
+                      "structural_g", "wall_time_s", "steady_wall_time_s"):
+                g.attrs[k] = float(getattr(p, k))
+            g.attrs["mass_ratio"] = math.nan if p.mass_ratio is None else float(p.mass_ratio)
+            g.attrs["status"], g.attrs["message"] = p.status, p.message
+            for i, s in enumerate(p.samples):
+                _write_sample(g.create_group(f"sample_{i:02d}"), s)
+    return path
+
+
+def _write_sample(g, s: DampingSample) -> None:
+    for k in ("velocity", "damping_ratio", "frequency_hz", "dt", "dt_s", "wall_time_s"):
+        g.attrs[k] = float(getattr(s, k))
+    g.attrs["n_steps"] = int(s.n_steps)
+    g.attrs["log_decrement_damping"] = math.nan if s.log_decrement_damping is None else s.log_decrement_damping
+    g.attrs["error"] = s.error or ""
+    g.attrs["modes"] = json.dumps([dict(frequency_hz=m.frequency_hz, damping_ratio=m.damping_ratio,
+                                        amplitude=m.amplitude) for m in s.modes])
+    if s.history is not None:
+        for k, v in s.history.arrays().items():
+            g.create_dataset(k, data=v)
+        g.attrs["response_wall_time_s"] = float(s.history.wall_time)
+
+
+def run_flutter_case(case, base_dir, outdir, *, mach: list[float] | None = None, workers: int = 1,
+                     verbose: bool = True) -> list[FlutterPoint]:
+    """Search every flutter point of ``case`` (restricted to ``mach``) and write the outputs to ``outdir``."""
+    points = case.resolved_points(mach)
+    model = load_structure(case.structure, base_dir)
+    outdir = Path(outdir)
+    outdir.mkdir(parents=True, exist_ok=True)
+    workers = max(1, min(int(workers), len(points)))
+    threads = max(1, (os.cpu_count() or 1) // workers)
+    if verbose:
+        print(f"flutter case '{case.name}': {len(points)} point(s), {model.n_modes} modes "
+              f"({', '.join(f'{v:.2f}' for v in model.frequencies_hz)} Hz), g = {case.structure.structural_g}; "
+              f"{workers} worker(s) x {threads} thread(s)", flush=True)
+    if workers == 1:
+        results = [solve_point(case, base_dir, p, model, verbose=verbose) for p in points]
+    else:
+        with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as ex:
+            futs = [ex.submit(solve_point, case, base_dir, p, model, threads=threads, verbose=verbose) for p in points]
+            results = []
+            for p, fu in zip(points, futs):
+                try:
+                    results.append(fu.result())
+                except Exception as exc:   # noqa: BLE001 -- a crashed worker fails its point only
+                    results.append(FlutterPoint(mach=p.mach, density=p.density, mass_ratio=p.mass_ratio,
+                                                flutter_speed_m_s=math.nan, flutter_frequency_hz=math.nan,
+                                                fsi=math.nan, freq_ratio=math.nan, status="failed",
+                                                message=f"worker failed: {type(exc).__name__}: {exc}"))
+    write_boundary_csv(results, outdir / "flutter_boundary.csv")
+    write_flutter_h5(results, outdir / "flutter.h5", case)
+    if case.output.plots:
+        from ..plotting.flutter import plot_boundary, plot_damping
+
+        for p in results:
+            if p.samples:
+                plot_damping(p, outdir / f"damping_M{p.mach:.3f}.png")
+        plot_boundary(results, outdir / "flutter_boundary.png", experiment=load_experiment())
+    return results
