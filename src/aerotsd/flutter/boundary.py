@@ -26,8 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .search import (DampingSample, FlutterPoint, FlutterProblem, FlutterSearchError, ResponseSettings, find_flutter,
-                     load_experiment)
+from .search import DampingSample, FlutterPoint, FlutterProblem, ResponseSettings, find_flutter, load_experiment
 
 __all__ = ["CSV_COLUMNS", "load_structure", "solve_point", "run_flutter_case", "write_boundary_csv",
            "write_flutter_h5", "read_boundary_csv"]
@@ -96,9 +95,8 @@ def solve_point(case, base_dir, point, model, *, threads: int | None = None, ver
     f = case.flutter
     s = case.structure
     try:
-        x0 = None if s.x0 is None else s.x0
         prob = FlutterProblem.from_case(case.steady_case(point.mach), model, base_dir=base_dir, density=point.density,
-                                        mass_ratio=point.mass_ratio, settings=_settings(f), x0=x0)
+                                        mass_ratio=point.mass_ratio, settings=_settings(f), x0=s.x0)
         if log:
             st = prob.run.steady
             log(f"M {point.mach:.3f}: steady {st.iterations} iterations ({prob.steady_wall_time_s:.1f} s, "

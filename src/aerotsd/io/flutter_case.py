@@ -53,8 +53,8 @@ class StructureSpec(_Model):
     bdf: str | None = None
     length_unit: str = "m"
     mass_unit: str = "kg"
-    x0: float | None = Field(None, description="structural x of the root leading edge (structure units); "
-                                               "default: the planform's")
+    x0: float | None = Field(None, description="structural x of the root leading edge, m; default: the "
+                                               "planform's (geometry lengths are metres in a flutter case)")
 
     @field_validator("source")
     @classmethod
