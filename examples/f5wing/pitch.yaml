@@ -17,7 +17,6 @@ run:
   kind: forced
   steady:
     max_iter: 1500
-    s_max: 40.0      # the default 400 diverges at M = 0.9 on this grid
   motion:
     kind: pitch
     axis_x: 0.5
@@ -27,7 +26,7 @@ run:
   steps_per_cycle: 80
   cycles: 3
   harmonic_cycles: 1
-  max_inner: 4
+  max_inner: 12
   inner_tol: 1.0e-3
 output:
   sections: [0.18, 0.51, 0.72]

@@ -45,6 +45,34 @@ def _modes(args) -> int:
     return 0
 
 
+def _flutter(args) -> int:
+    import time
+
+    from .flutter.boundary import run_flutter_case
+    from .io.flutter_case import load_flutter_case
+    from .structure import MystranError, OptionalDependencyError
+
+    if args.workers < 1:
+        raise ValueError(f"--workers: must be >= 1; got {args.workers}")
+    case, base = load_flutter_case(args.case)
+    case.resolved_points(args.mach)     # a --mach that is not a point of the case: error before any work
+    out = Path(args.output) if args.output else Path(case.name)
+    t0 = time.perf_counter()
+    try:
+        pts = run_flutter_case(case, base, out, mach=args.mach, workers=args.workers, verbose=not args.quiet)
+    except (MystranError, OptionalDependencyError) as exc:
+        print(f"error: structure: {exc}", file=sys.stderr)
+        return 1
+    failed = [p for p in pts if p.status != "ok"]
+    if not args.quiet:
+        print(f"wrote {out / 'flutter_boundary.csv'}, {out / 'flutter.h5'} ({time.perf_counter() - t0:.0f} s)")
+    if failed:
+        print(f"error: {len(failed)} of {len(pts)} flutter point(s) failed: "
+              + "; ".join(f"M {p.mach}: {p.message}" for p in failed), file=sys.stderr)
+        return 3
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="aerotsd", description="Transonic small-disturbance aeroelastic analysis")
     sub = p.add_subparsers(dest="command", required=True)
@@ -63,6 +91,13 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("-n", "--n-modes", type=int)
     m.add_argument("-o", "--output", help="write the modal model to this HDF5 file")
     m.set_defaults(func=_modes)
+    fl = sub.add_parser("flutter", help="flutter boundary of a flutter case file (damping of coupled responses)")
+    fl.add_argument("case")
+    fl.add_argument("-o", "--output", help="output folder (default: a folder named after the case)")
+    fl.add_argument("--mach", type=float, nargs="+", help="run only these Mach numbers of the case")
+    fl.add_argument("--workers", type=int, default=1, help="Mach points in parallel processes")
+    fl.add_argument("-q", "--quiet", action="store_true")
+    fl.set_defaults(func=_flutter)
     return p
 
 

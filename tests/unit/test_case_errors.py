@@ -47,17 +47,19 @@ def test_missing_file(tmp_path, capsys):
 
 DIVERGING = """
 name: div
-flow: {mach: 0.9, alpha_deg: 1.0}
-geometry: {planform: f5, section: NACA 65A004.8}
-grid: {n_chord: 12, n_span: 6, dz0: 0.04, x_upstream: 5, x_downstream: 6, z_far: 5, y_outboard: 1.0}
+flow: {mach: 0.1, alpha_deg: 0.5}
+geometry: {planform: {root_chord: 1.0, tip_chord: 1.0, semispan: 1.0}, section: flat plate, quasi_2d: true}
+grid: {n_chord: 40, n_span: 1, dz0: 0.0125, x_upstream: 20, x_downstream: 20, z_far: 20,
+       cluster_le: 0.3, cluster_te: 0.3, stretch_x: 1.12, stretch_z: 1.12}
 run:
   kind: steady
-  steady: {max_iter: 400, s_max: 1.0e+8}
+  steady: {max_iter: 400, s_max: 400}
 """
 
 
 def test_diverging_run_reports_where_and_keeps_results(tmp_path, capsys):
-    """A far too large pseudo time step makes the AF iteration diverge: the run stops with the step,
+    """A pseudo time step far too large for M = 0.1 (the default would be 10) makes the AF
+    iteration diverge: the run stops with the step,
     iteration, block and grid index and a hint, and results.h5 keeps the residual history."""
     from aerotsd.io.results import read_results
 

@@ -89,16 +89,16 @@ def _lift_slope(grid):
 
 
 def test_flat_plate_lift_slope_and_grid_convergence():
-    """n_chord 20/40/80 (dz0 = 0.5/n_chord), far field 20 chords.
+    """n_chord 20/40/80 (dz0 = 0.5/n_chord), far field 40 chords.
 
-    Observed: cl_alpha / (2 pi / beta) - 1 = -1.409 %, -1.330 %, -1.298 %; successive differences
-    5.71e-3, 2.39e-3, observed order p = log2(d1/d2) = 1.26 (the leading-edge singularity keeps
-    it below 2). The 2 % tolerance is the far-field truncation, not the chord resolution: at 20
-    chords the error is about -0.28 c/D (next test), and Richardson extrapolation in n_chord leaves
-    -1.28 %, so the error left by the chord grid at n_chord = 80 is ~0.02 %.
+    Observed: cl_alpha / (2 pi / beta) - 1 = -0.958 %, -0.878 %, -0.845 %; successive differences
+    5.75e-3, 2.41e-3, observed order p = log2(d1/d2) = 1.26 (the leading-edge singularity keeps
+    it below 2). The 2 % tolerance covers the far-field truncation, not the chord resolution: the
+    steady upstream condition phi = 0 misses the 2-D vortex potential, an error of about
+    -0.37 c/D (next test), so -0.9 % at 40 chords.
     """
     exact = 2.0 * np.pi / np.sqrt(1.0 - M_PLATE**2)
-    cla = np.array([_lift_slope(_grid(n)) for n in (20, 40, 80)])
+    cla = np.array([_lift_slope(_grid(n, far=40.0)) for n in (20, 40, 80)])
     err = cla / exact - 1.0
     assert np.all(np.abs(err) < 0.02), err
     assert abs(err[0]) > abs(err[1]) > abs(err[2]), err          # monotone convergence
@@ -110,9 +110,9 @@ def test_flat_plate_lift_slope_and_grid_convergence():
 
 
 def test_flat_plate_far_field_error_is_first_order_in_distance():
-    """n_chord = 20 with the far field at 10, 20, 40 chords: lift-slope error -2.70 %, -1.41 %,
-    -0.74 %, i.e. error x D = -0.27, -0.28, -0.30 chords: first order in c/D (observed orders 0.93,
-    0.93; band 0.8-1.2). This is what sets the 2 % tolerance of the test above."""
+    """n_chord = 20 with the far field at 10, 20, 40 chords: lift-slope error -3.44 %, -1.82 %,
+    -0.96 %, i.e. error x D = -0.34, -0.36, -0.38 chords: first order in c/D (observed orders 0.92,
+    0.93; band 0.8-1.2). This is what sets the far field of the test above."""
     exact = 2.0 * np.pi / np.sqrt(1.0 - M_PLATE**2)
     err = np.array([_lift_slope(_grid(20, far=far)) / exact - 1.0 for far in (10.0, 20.0, 40.0)])
     assert np.all(err < 0.0), err
@@ -135,9 +135,8 @@ def test_symmetric_section_has_symmetric_pressures(name, mach):
     only by round-off. Tolerance 1e-12 of max |Cp| (and |CL| < 1e-12): observed 6e-14 to 4e-13 for
     Cp, |CL| <= 1.3e-14. The one-directional Thomas sweeps in zeta inject asymmetric round-off at
     every iteration and the circulation mode is weakly damped, so the asymmetry accumulates while
-    the update does not vanish: with s_max = 25 it stays below 1e-12; with the default s_max = 400
-    it reaches 1.5e-11 (M = 0.8), because there the steady iteration stalls and phi keeps drifting
-    by a constant (see test_symmetric_steady_residual_converges below)."""
+    the update does not vanish: with s_max = 25 it stays below 1e-12 (measured before the steady
+    upstream condition phi = 0 was introduced, when larger pseudo steps let phi drift)."""
     solver, _ = _steady(_grid(40), mach, SYMMETRIC[name](), 0.0, max_iter=1500, tol=1e-6, s_max=25.0)
     g = solver.grid
     L = compute_loads(solver, None, None)
@@ -149,25 +148,23 @@ def test_symmetric_section_has_symmetric_pressures(name, mach):
     assert abs(L.CL) < 1e-12, L.CL
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "steady far-field conditions leave the steady problem singular and incompatible: with the "
-    "nonreflecting fluxes at dt -> inf (up/downstream phi_x = 0, top/bottom phi_z = -+M phi_x) no "
-    "boundary fixes phi, phi + const solves it, and the net top/bottom flux -M sum(phi_x) of a "
-    "thickness flow is not balanced; the RMS residual stalls at ~6e-7 (max ~1.5e-5 at the four "
-    "far-field corners) while phi drifts uniformly by -1.4e-5 per iteration (n_chord 40, far 20)"))
 def test_symmetric_steady_residual_converges():
-    """Biconvex 10 %, M = 0.5, alpha = 0, n_chord = 20: the residual should fall by 1e-8."""
+    """Biconvex 10 %, M = 0.5, alpha = 0, n_chord = 20: the residual falls by 1e-8.
+
+    Steady iterations fix phi = 0 on the upstream face (the steady-type far-field condition):
+    with derivative conditions only, phi + const also solved and a thickness flow had no steady
+    flux balance (the residual stalled near 6e-7 while phi drifted)."""
     _, hist = _steady(_grid(20), 0.5, biconvex(0.10), 0.0, max_iter=1500, tol=1e-8)
     assert hist.converged, hist.rms[-1]
 
 
-@pytest.mark.xfail(strict=True, raises=SolverDivergence, reason=(
-    "steady AF with the default pseudo-time cycle (s up to 400) diverges for M <= 0.3 at the node "
-    "ahead of the leading edge; converges with s_max = 25 (M = 0.1) or 100 (M = 0.2, 0.3)"))
 def test_steady_low_mach_default_controls():
-    """Flat plate, M = 0.1, alpha = 0.5 deg, n_chord = 40, far 20, default SteadyControls."""
+    """Flat plate, M = 0.1, alpha = 0.5 deg, n_chord = 40, far 20, default SteadyControls: the
+    default largest pseudo step is 1000 M^2 within [10, 400] (400 diverged ahead of the leading
+    edge for M <= 0.3); the iteration converges by 1e-5."""
     solver, bc = _setup(_grid(40), 0.1, flat_plate(), 0.5)
-    solve_steady(solver, bc, SteadyControls(max_iter=500))
+    hist = solve_steady(solver, bc, SteadyControls(max_iter=3000))
+    assert hist.converged
 
 
 # ---------------------------------------------------------------------------------------------
@@ -438,14 +435,10 @@ def test_pitching_time_step_convergence_is_second_order():
     assert order >= 1.8, (cls, order)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "run_forced has no pseudo-time step: at the physical s = J dt^2/(A c_tt) the AF inner "
-    "iteration is nearly stationary for modes stiff in both xi and zeta (the leading-edge nodes), "
-    "the RMS residual falls by < 10x in 30 iterations and inner_tol is never reached; at "
-    "n_chord 40, k = 0.3 this leaves cl +4.7 % / +0.5 deg and cm +0.5 % / +8.7 deg against "
-    "+0.37 % / -0.15 deg and +0.55 % / +2.34 deg with converged inner iterations"))
 def test_run_forced_inner_iterations_reach_tolerance():
+    """run_forced's internal iterations (dual time: pseudo step cycled as the steady ADI sequence)
+    reach inner_tol = 1e-4 at M = 0.1 (at the physical step alone they stalled: < 10x in 30)."""
     solver, bc, motion = _pitch_case(_grid(40, far=30.0), 0.3)
     h = run_forced(solver, bc, motion, steps_per_cycle=64, n_cycles=1, n_harmonic_cycles=1,
-                   time_order=2, max_inner=30, inner_tol=1e-4)
-    assert max(h.inner[8:]) < 30, h.inner
+                   time_order=2, max_inner=120, inner_tol=1e-4)
+    assert max(h.inner[8:]) < 120, h.inner

@@ -28,6 +28,7 @@ from ..structure.errors import ModalDataError
 from ..tsd.boundary import Shape, SurfaceCondition
 from ..tsd.coefficients import TIME_SCHEMES
 from ..tsd.loads import compute_loads
+from ..tsd.march import pseudo_tau
 from .integrator import ModalStateSpace, StructuralTimeMarcher, make_integrator
 
 _G = 1.0 / np.sqrt(3.0)   # 2-point Gauss abscissae on [-1, 1], weights 1
@@ -147,6 +148,7 @@ def aeroelastic_response(solver, bc: SurfaceCondition, modes: SplinedModes, mode
                          density: float, c_ref: float, dt: float, n_steps: int, q0dot: np.ndarray,
                          integrator: str = "state_transition", time_order: int = 2, max_inner: int = 8,
                          inner_tol: float = 1e-3, q_tol: float = 1e-6, aero: bool = True,
+                         pseudo_levels: int = 6, s_top: float = 10.0,
                          history: AeroelasticHistory | None = None, log=None) -> AeroelasticHistory:
     """March the coupled system from the solver's current (steady) state.
 
@@ -174,7 +176,7 @@ def aeroelastic_response(solver, bc: SurfaceCondition, modes: SplinedModes, mode
         r0 = None
         for m in range(max_inner):
             solver.set_surface_bc(*bc.evaluate(x[:n], x[n:] * c_ref / U))
-            info = solver.iterate(dt, sch)
+            info = solver.iterate(dt, sch, tau=pseudo_tau(solver, m, pseudo_levels, s_top))
             r0 = info.rms if r0 is None else r0
             loads = compute_loads(solver, dt, sch)
             Q_est = generalized_forces(loads.dcp, modes.gaf, q_inf) if aero else np.zeros(n)

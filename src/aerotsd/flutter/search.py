@@ -464,11 +464,36 @@ def _interpolated_root(evals, values=None):
     return float(x), float(v[i] + w * (v[j] - v[i]))
 
 
+def _tracked_root(samples, match: float = 0.25) -> tuple[float, float]:
+    """Flutter speed and frequency between the closest stable / unstable pair of samples.
+
+    The critical mode can differ between the two (another mode least damped below flutter): on
+    the stable side the mode nearest in frequency (within ``match``, relative) to the unstable
+    sample's critical mode is used, so that one mode's damping and frequency are interpolated.
+    """
+    ok = [s for s in samples if math.isfinite(s.damping_ratio)]
+    pos = [s for s in ok if s.damping_ratio > 0.0]
+    neg = [s for s in ok if s.damping_ratio <= 0.0]
+    if not pos or not neg:
+        raise FlutterSearchError("no pair of responses of opposite damping sign", samples)
+    a, b = min(((p, n) for p in pos for n in neg), key=lambda pn: abs(pn[0].velocity - pn[1].velocity))
+    za, fa = a.damping_ratio, a.frequency_hz
+    near = [m for m in a.modes if m.damping_ratio > 0.0 and abs(m.frequency_hz - b.frequency_hz) <= match * b.frequency_hz]
+    if near:
+        m = min(near, key=lambda m: abs(m.frequency_hz - b.frequency_hz))
+        za, fa = m.damping_ratio, m.frequency_hz
+    w = za / (za - b.damping_ratio)
+    return a.velocity + w * (b.velocity - a.velocity), fa + w * (b.frequency_hz - fa)
+
+
 def find_flutter(problem: FlutterProblem, v_guess: float, *, growth: float = 1.1, max_bracket: int = 8,
                  damping_tol: float = 1e-3, speed_rtol: float = 5e-3, max_samples: int = 14,
                  b_s: float = B_S, omega_alpha: float = OMEGA_ALPHA, structural_g: float | None = None,
                  log=None) -> FlutterPoint:
     """Flutter point of ``problem`` by :func:`find_zero_crossing` on the critical damping(V).
+
+    The reported speed and frequency interpolate one mode between the closest stable and unstable
+    responses (:func:`_tracked_root`).
 
     v_guess (m/s) starts the bracket (expanded by ``growth`` per step, ``max_bracket`` steps);
     refined to |damping| < ``damping_tol`` or a bracket narrower than ``speed_rtol``.
@@ -492,8 +517,7 @@ def find_flutter(problem: FlutterProblem, v_guess: float, *, growth: float = 1.1
         bad = [s for s in samples if s.error]
         msg = str(exc).replace("evaluation at", "response at") + (f": {bad[-1].error}" if bad else "")
         raise FlutterSearchError(f"M = {problem.mach}: {msg}", samples) from None
-    ev = [(s.velocity, s.damping_ratio) for s in samples]
-    V, f = _interpolated_root(ev, [s.frequency_hz for s in samples])
+    V, f = _tracked_root(samples)
     g = structural_g if structural_g is not None else float(2.0 * np.max(problem.model.damping_ratios))
     mu = problem.mass_ratio
     return FlutterPoint(mach=problem.mach, density=problem.density, mass_ratio=mu, flutter_speed_m_s=V,

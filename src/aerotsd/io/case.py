@@ -93,7 +93,7 @@ class Block(_Model):
 class SteadyRun(_Model):
     max_iter: int = Field(3000, ge=1)
     tol: float = Field(1e-5, gt=0.0, lt=1.0, description="relative drop of the RMS residual")
-    s_max: float = Field(400.0, gt=0.0)
+    s_max: float | None = Field(None, gt=0.0, description="largest pseudo step s = J dt^2/A; default 1000 M^2 in [10, 400]")
 
 
 class Motion(_Model):

@@ -24,7 +24,7 @@ class SteadyControls:
     max_iter: int = 3000
     tol: float = 1e-5              # stop when the RMS residual has dropped by this factor
     s_min: float | None = None     # default: (dz0 / 2)^2, the finest cell
-    s_max: float = 400.0
+    s_max: float | None = None     # default: 1000 M^2 within [10, 400] (larger diverges at low Mach)
     cycle: int = 8
     growth_limit: float = 1e6      # residual growth over the initial one that counts as divergence
 
@@ -41,7 +41,8 @@ class SteadyHistory:
 def steady_dt_cycle(solver: BlockSolver, c: SteadyControls) -> np.ndarray:
     g = solver.grid
     s_min = c.s_min if c.s_min is not None else (0.5 * float(np.min(np.abs(g.dz)))) ** 2
-    s = np.geomspace(s_min, c.s_max, c.cycle)
+    s_max = c.s_max if c.s_max is not None else float(np.clip(1000.0 * solver.c.mach**2, 10.0, 400.0))
+    s = np.geomspace(s_min, s_max, c.cycle)
     return np.sqrt(s * solver.c.A / np.max(g.J_n))
 
 
@@ -54,6 +55,17 @@ def solve_steady(solver: BlockSolver, bc: SurfaceCondition, controls: SteadyCont
     dts = steady_dt_cycle(solver, c)
     sch = TIME_SCHEMES[1]
     t0 = _time.perf_counter()
+    r_first = None
+    solver.steady_upstream = True
+    try:
+        _steady_loop(solver, c, h, dts, sch, log)
+    finally:
+        solver.steady_upstream = False
+    h.wall_time = _time.perf_counter() - t0
+    return h
+
+
+def _steady_loop(solver, c, h, dts, sch, log):
     r_first = None
     for it in range(c.max_iter):
         info = solver.iterate(float(dts[it % c.cycle]), sch, steady=True)
@@ -69,8 +81,15 @@ def solve_steady(solver: BlockSolver, bc: SurfaceCondition, controls: SteadyCont
         if info.rms < c.tol * r_first:
             h.converged = True
             break
-    h.wall_time = _time.perf_counter() - t0
-    return h
+
+
+def pseudo_tau(solver: BlockSolver, m: int, levels: int, s_top: float) -> float | None:
+    """Pseudo-time parameter of internal iteration m: the cycle (dz_min/2)^2 .. s_top (in s = J tau)."""
+    if levels <= 0:
+        return None
+    g = solver.grid
+    s = np.geomspace((0.5 * float(np.min(g.dz))) ** 2, s_top, levels)[m % levels]
+    return float(s / np.max(g.J_n))
 
 
 @dataclass
@@ -120,7 +139,7 @@ def run_forced(solver: BlockSolver, bc: SurfaceCondition, motion, *, steps_per_c
                n_cycles: int | None = None, n_harmonic_cycles: int = 1, dt: float | None = None,
                n_steps: int | None = None, time_order: int = 2, max_inner: int = 10,
                inner_tol: float = 1e-3, x_ref: float = 0.25, history: ForcedHistory | None = None,
-               log=None) -> ForcedHistory:
+               pseudo_levels: int = 6, s_top: float = 10.0, log=None) -> ForcedHistory:
     """March a prescribed motion (SinusoidalMotion or StepMotion) from the current (steady) state.
 
     Sinusoidal: ``steps_per_cycle`` x ``n_cycles`` steps; the first harmonics (complex,
@@ -128,6 +147,10 @@ def run_forced(solver: BlockSolver, bc: SurfaceCondition, motion, *, steps_per_c
     ``n_harmonic_cycles`` cycles are divided by the first harmonic of the first shape's
     coordinate: transfer functions per unit motion (per radian for pitch).
     Step: ``n_steps`` steps of ``dt`` (c_r/U); histories only.
+    Internal iterations (dual time): the implicit operator gets a pseudo-time term 1/(J tau) with
+    s = J tau cycled geometrically from (dz_min/2)^2 to ``s_top`` over ``pseudo_levels``
+    iterations (the steady ADI sequence); at the physical step alone the AF iteration barely
+    reduces the residual where A = M^2 is small. The converged step does not depend on tau.
     """
     h = history if history is not None else ForcedHistory()
     sch = TIME_SCHEMES[time_order]
@@ -154,7 +177,7 @@ def run_forced(solver: BlockSolver, bc: SurfaceCondition, motion, *, steps_per_c
         r0 = None
         m = 0
         for m in range(max_inner):
-            info = solver.iterate(dt, sch)
+            info = solver.iterate(dt, sch, tau=pseudo_tau(solver, m, pseudo_levels, s_top))
             if r0 is None:
                 r0 = info.rms
             elif info.rms <= inner_tol * r0:

@@ -34,7 +34,7 @@ GAIN = {SYMMETRY: 1.0, ANTISYMMETRY: -1.0, FARFIELD: 2.0}
 # ---------------------------------------------------------------------------------------------
 
 def _kinds(solver) -> list[int]:
-    kinds = [int(k) for k in solver.kind]
+    kinds = [int(k) for k in solver.kind_effective]
     if INTERFACE in kinds:
         raise NotImplementedError("reference: interface faces are not supported")
     return kinds

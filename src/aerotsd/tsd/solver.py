@@ -62,6 +62,10 @@ class BlockSolver:
                 raise ValueError(f"block.faces.{f}: unknown kind '{kind}'; allowed {list(KINDS)}")
         self.faces = default
         self.kind = np.array([KINDS[default[f]] for f in FACES], dtype=np.int64)
+        # steady iterations fix phi = 0 on a far-field upstream face (notes §5.3, steady-type
+        # condition): with only derivative conditions phi + const would also solve, and a thickness
+        # source would have no steady balance
+        self.steady_upstream = False
         ni, nj, nk = grid.shape
         self.shape = (ni, nj, nk)
         pshape = (ni + 2, nj + 2, nk + 2)
@@ -110,14 +114,24 @@ class BlockSolver:
             raise ValueError(f"block '{self.name}': face {face} is not an interface face")
         self.ghost[face] = np.asarray(values, dtype=float)
 
+    @property
+    def kind_effective(self) -> np.ndarray:
+        """Face kinds as the kernels see them (upstream Dirichlet during steady iterations)."""
+        if self.steady_upstream and self.kind[0] == K.FARFIELD:
+            k = self.kind.copy()
+            k[0] = K.ANTISYMMETRY
+            return k
+        return self.kind
+
     # ---- ghost layers ---------------------------------------------------------------------
     def fill_ghosts(self) -> None:
         """Ghost layers from each face kind: mirror, antimirror, interface plane or extrapolation."""
         p = self.phi_p
         sup = self.c.mach >= 1.0
+        kinds = self.kind_effective
         for axis, (lo, hi) in enumerate(((0, 1), (2, 3), (4, 5))):
             for face_id, g, b, b2 in ((lo, 0, 1, 2), (hi, -1, -2, -3)):
-                kind = self.kind[face_id]
+                kind = kinds[face_id]
                 sl = [slice(None)] * 3
                 sb, sb2 = list(sl), list(sl)
                 sl[axis], sb[axis], sb2[axis] = g, b, b2
@@ -176,7 +190,7 @@ class BlockSolver:
             K.time_derivatives(self.phi_p, h[0], h[1], h[2], scheme.ct, scheme.ctt, dt,
                                self.phit_p, self.phitt_p)
         ct0_dt = scheme.ct[0] / dt
-        kd = self.kind
+        kd = self.kind_effective
         K.x_fluxes(self.phi_p, self.phit_p, g.xi_p, g.y_p, g.J_x, g.xiy_x, c.E, c.F, c.G, c.H, c.B,
                    c.mach, kd[0], kd[1], ct0_dt, self.Fx, self.Px, self.Mx, self.sx0, self.sx1)
         K.y_fluxes(self.phi_p, self.phit_p, g.xi_p, g.y_p, g.J_y, g.xiy_y, c.H, c.mach, kd[2], kd[3],

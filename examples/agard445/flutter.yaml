@@ -1,0 +1,27 @@
+# AGARD 445.6 weakened model 3: flutter boundary from coupled time responses (aerotsd flutter).
+# The experimental points (Yates 1987, data/agard445/flutter_experiment.csv) at their density and
+# mass ratio; the speed bracket starts at the measured speed and is expanded / refined on the
+# computed damping only. See README.md in this folder for what to expect.
+name: agard445_flutter
+geometry:
+  planform: agard445
+  section: NACA 65A004
+grid:
+  n_chord: 24
+  n_span: 12
+  dz0: 0.0208333     # 0.5 / n_chord root chords
+steady:
+  max_iter: 3000
+  tol: 1.0e-5
+structure:
+  source: cupydo     # the public CUPyDO 4-mode set: 9.54, 40.35, 50.22, 97.67 Hz
+  structural_g: 0.0
+flutter:
+  points: experiment
+  mach: [0.499, 0.678, 0.901, 0.954, 0.960, 1.072, 1.141]
+  steps_per_period: 24   # of the highest mode kept (97.67 Hz)
+  periods: 3.0           # of the lowest mode (9.54 Hz): about 4 periods of the flutter mode
+  max_inner: 4
+  growth: 1.1
+  damping_tol: 1.0e-3
+  speed_rtol: 5.0e-3

@@ -1,0 +1,83 @@
+"""Flutter plots: damping and frequency versus speed at one Mach number; the flutter boundary."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def plot_damping(point, path: Path) -> Path:
+    """Damping ratio (left) and frequency (right) of the identified modes against speed (m/s).
+
+    Filled markers: the critical mode of each response; open markers: the other modes kept;
+    the vertical line marks the flutter speed (if found).
+    """
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 4))
+    samples = sorted((s for s in point.samples if s.history is not None), key=lambda s: s.velocity)
+    for s in samples:
+        for m in s.modes:
+            ax1.plot(s.velocity, m.damping_ratio, "o", mfc="none", color="0.6", ms=4)
+            ax2.plot(s.velocity, m.frequency_hz, "o", mfc="none", color="0.6", ms=4)
+    ok = [s for s in samples if math.isfinite(s.damping_ratio)]
+    v = [s.velocity for s in ok]
+    ax1.plot(v, [s.damping_ratio for s in ok], "o-", color="C0", label="critical mode")
+    ld = [(s.velocity, s.log_decrement_damping) for s in ok if s.log_decrement_damping is not None]
+    if ld:
+        ax1.plot(*zip(*ld), "x", color="C3", label="log decrement")
+    ax2.plot(v, [s.frequency_hz for s in ok], "o-", color="C0")
+    ax1.axhline(0.0, color="k", lw=0.8)
+    for ax in (ax1, ax2):
+        if math.isfinite(point.flutter_speed_m_s):
+            ax.axvline(point.flutter_speed_m_s, color="C1", ls="--", lw=1)
+        ax.set_xlabel("speed V (m/s)")
+        ax.grid(alpha=0.3)
+    ax1.set_ylabel("damping ratio")
+    ax2.set_ylabel("frequency (Hz)")
+    lo = min([s.damping_ratio for s in ok] + [-0.01])
+    ax1.set_ylim(max(lo, -0.1) - 0.005, 0.1)
+    ax1.legend(fontsize=8)
+    title = f"M = {point.mach:.3f}, rho = {point.density:.4g} kg/m^3"
+    if math.isfinite(point.flutter_speed_m_s):
+        title += f": flutter {point.flutter_speed_m_s:.1f} m/s, {point.flutter_frequency_hz:.2f} Hz"
+    else:
+        title += f": {point.status}"
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return Path(path)
+
+
+def plot_boundary(points, path: Path, experiment=None) -> Path:
+    """Flutter speed index (top) and frequency ratio (bottom) against Mach, with the experiment rows."""
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(6, 7), sharex=True)
+    pts = sorted((p for p in points if p.status == "ok"), key=lambda p: p.mach)
+    if experiment:
+        m = [r["mach"] for r in experiment]
+        a1.plot(m, [r["fsi"] for r in experiment], "ks--", mfc="none", label="experiment (Yates 1987)")
+        a2.plot(m, [r["freq_ratio"] for r in experiment], "ks--", mfc="none", label="experiment (Yates 1987)")
+    if pts:
+        m = [p.mach for p in pts]
+        a1.plot(m, [p.fsi for p in pts], "o-", color="C0", label="aerotsd (TSD)")
+        a2.plot(m, [p.freq_ratio for p in pts], "o-", color="C0", label="aerotsd (TSD)")
+    failed = [p.mach for p in points if p.status != "ok"]
+    for mf in failed:
+        for ax in (a1, a2):
+            ax.axvline(mf, color="C3", ls=":", lw=1)
+    a1.set_ylabel(r"flutter speed index $V / (b_s \omega_\alpha \sqrt{\mu})$")
+    a2.set_ylabel(r"frequency ratio $\omega_f / \omega_\alpha$")
+    a2.set_xlabel("Mach number")
+    for ax in (a1, a2):
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    a1.set_title("AGARD 445.6 weakened model 3 flutter boundary" + (" (dotted: failed points)" if failed else ""))
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return Path(path)
+

@@ -1,0 +1,190 @@
+"""Flutter search: zero-crossing logic, identification, FSI formula, CSV, case errors, a coarse CLI run."""
+
+import math
+import textwrap
+
+import h5py
+import numpy as np
+import pytest
+
+from aerotsd.cli import main
+from aerotsd.flutter.boundary import CSV_COLUMNS, read_boundary_csv, write_boundary_csv
+from aerotsd.flutter.identify import IdentifiedMode
+from aerotsd.flutter.search import (B_S, OMEGA_ALPHA, DampingSample, FlutterPoint, FlutterSearchError, _tracked_root,
+                                    find_zero_crossing, flutter_speed_index, frequency_ratio, identify_coupled_modes,
+                                    load_experiment)
+
+V0 = 331.7
+
+
+def _damping(v):
+    """Smooth, non-linear damping(V), positive below V0, negative above; exact root V0."""
+    return 0.03 * (1.0 - (v / V0) ** 2) + 0.004 * (v / V0 - 1.0) ** 2
+
+
+@pytest.mark.parametrize("guess", [150.0, 300.0, V0, 400.0, 700.0])
+def test_zero_crossing_exact_root(guess):
+    # with tight tolerances the Illinois iteration converges to the root to round-off of the
+    # interpolation; 1e-9 relative leaves a margin of ~1e4 over double-precision round-off
+    root, ev = find_zero_crossing(_damping, guess, f_tol=1e-14, x_rtol=1e-13, max_evals=60, max_bracket=12)
+    assert abs(root - V0) <= 1e-9 * V0, (root, len(ev))
+
+
+@pytest.mark.parametrize("guess", [250.0, 309.0, 360.0])
+def test_zero_crossing_default_tolerances(guess):
+    # defaults stop at |damping| < 1e-3 or a 0.5 % bracket; the interpolated root is then within the
+    # final bracket and, for this function (|d zeta / dV| = 0.06 / V0 at the root, curvature 0.06 / V0^2),
+    # linear interpolation over <= 2 % of V0 errs by < 0.1 % of V0
+    root, ev = find_zero_crossing(_damping, guess)
+    assert abs(root - V0) <= 1e-3 * V0
+    assert len(ev) <= 10
+    xs = [x for x, _ in ev]
+    assert xs[0] == guess and (xs[1] == pytest.approx(guess * 1.1) or xs[1] == pytest.approx(guess / 1.1))
+
+
+def test_zero_crossing_bracket_limit_and_failure():
+    with pytest.raises(FlutterSearchError, match="no zero crossing") as ei:
+        find_zero_crossing(lambda v: 0.01, 100.0, growth=1.2, max_bracket=5)
+    assert len(ei.value.samples) == 6                           # guess + 5 expansions
+    assert ei.value.samples[-1][0] == pytest.approx(100.0 * 1.2**5)
+    with pytest.raises(FlutterSearchError, match="failed"):
+        find_zero_crossing(lambda v: math.nan if v > 120 else 0.01, 100.0, growth=1.3)
+
+
+def _mode(f, z, a=1.0):
+    w = 2 * math.pi * f
+    return IdentifiedMode(frequency_hz=f, omega_rad_s=w, damped_frequency_hz=f, damping_ratio=z, decay_rate=-z * w,
+                          amplitude=a, phase_rad=0.0)
+
+
+def test_tracked_root_follows_one_mode():
+    # below flutter the least damped mode is a 98 Hz one; the zero crossing must interpolate the
+    # 13-14 Hz mode: zeta 0.02 at 300 m/s -> -0.01 at 330 m/s gives 320 m/s exactly (linear data)
+    s1 = DampingSample(300.0, 0.005, 98.0, modes=(_mode(13.0, 0.02), _mode(98.0, 0.005)))
+    s2 = DampingSample(330.0, -0.01, 14.5, modes=(_mode(14.5, -0.01), _mode(98.0, 0.006)))
+    v, f = _tracked_root([s1, s2])
+    assert v == pytest.approx(320.0, rel=1e-12)
+    assert f == pytest.approx(13.0 + (2.0 / 3.0) * 1.5, rel=1e-12)
+
+
+def test_identify_coupled_modes_exact_signal():
+    # noise-free sums of damped sinusoids are exactly the pencil's model: poles to round-off
+    # (1e-6 relative leaves a wide margin for the SVD of a 4-channel Hankel matrix)
+    dt = 1.0 / 2400.0
+    t = np.arange(900) * dt
+    modes = [(13.6, 0.011), (37.0, 0.09), (51.2, 0.03), (97.5, 0.02)]
+    rng = np.random.default_rng(1)
+    amps = rng.uniform(0.2, 1.0, (4, 4))
+    q = np.zeros((t.size, 4))
+    for k, (f, z) in enumerate(modes):
+        w = 2 * math.pi * f
+        q += amps[k] * np.exp(-z * w * t)[:, None] * np.cos(w * math.sqrt(1 - z * z) * t[:, None] + k)
+    found, a = identify_coupled_modes(q, dt, order=8, skip_fraction=0.1)
+    assert len(found) == 4 and a.shape == (4, 4)
+    for m, (f, z) in zip(found, modes):
+        assert m.frequency_hz == pytest.approx(f, rel=1e-6)
+        assert m.damping_ratio == pytest.approx(z, rel=1e-6)
+
+
+def test_fsi_formula_reproduces_the_table():
+    # the table's fsi (4 decimals, from the original inch-pound data) against V and mu as printed
+    # (SI, 5 significant digits): agreement to one unit in the 4th decimal (the largest difference
+    # is 0.7e-4 at M = 0.499, 0.954 and 1.141, beyond the 0.5e-4 of rounding alone)
+    rows = load_experiment()
+    assert len(rows) == 7
+    assert (B_S, OMEGA_ALPHA) == (0.27935, 239.3)
+    for r in rows:
+        fsi = flutter_speed_index(r["velocity_m_s"], r["mass_ratio_mu"])
+        assert abs(fsi - r["fsi"]) <= 1.0e-4, r
+    assert frequency_ratio(OMEGA_ALPHA / (2 * math.pi)) == pytest.approx(1.0, rel=1e-15)
+
+
+def test_boundary_csv_columns(tmp_path):
+    ok = FlutterPoint(mach=0.96, density=0.06339, mass_ratio=225.82, flutter_speed_m_s=310.0,
+                      flutter_frequency_hz=13.8, fsi=float(flutter_speed_index(310.0, 225.82)),
+                      freq_ratio=float(frequency_ratio(13.8)))
+    bad = FlutterPoint(mach=1.141, density=0.07834, mass_ratio=182.74, flutter_speed_m_s=math.nan,
+                       flutter_frequency_hz=math.nan, fsi=math.nan, freq_ratio=math.nan, status="failed",
+                       message="FlutterSearchError: no zero crossing")
+    p = write_boundary_csv([ok, bad], tmp_path / "flutter_boundary.csv")
+    header = p.read_text().splitlines()[0].split(",")
+    assert tuple(header[:6]) == CSV_COLUMNS == ("mach", "fsi", "freq_ratio", "flutter_speed_m_s",
+                                                "flutter_frequency_hz", "mass_ratio")
+    rows = read_boundary_csv(p)
+    assert rows[0]["status"] == "ok" and rows[0]["fsi"] == pytest.approx(ok.fsi, rel=1e-5)   # 6 digits written
+    assert rows[0]["fsi_experiment"] == 0.3076
+    assert rows[0]["fsi_error_pct"] == pytest.approx(100 * (ok.fsi / 0.3076 - 1), abs=1e-4)
+    assert rows[1]["status"] == "failed" and math.isnan(rows[1]["fsi"]) and "no zero crossing" in rows[1]["message"]
+
+
+GOOD = """
+name: t
+geometry: {planform: agard445, section: NACA 65A004}
+grid: {n_chord: 8, n_span: 4}
+structure: {source: cupydo}
+flutter: {points: experiment, mach: [0.96]}
+"""
+
+
+def _flutter(tmp_path, text, capsys, *extra):
+    p = tmp_path / "case.yaml"
+    p.write_text(textwrap.dedent(text))
+    rc = main(["flutter", str(p), "-o", str(tmp_path / "out"), "-q", *extra])
+    return rc, capsys.readouterr().err
+
+
+@pytest.mark.parametrize("patch, field", [
+    ("flutter: {points: experiment, mach: [0.95]}", "flutter.mach"),              # not a table row
+    ("flutter: {points: experiment, bogus: 1}", "flutter.bogus"),                 # unknown key
+    ("flutter: {points: [{mach: 0.9, density: -1.0, velocity_guess: 300}]}", "flutter.points.0.density"),
+    ("flutter: {points: [{mach: 0.9, density: 0.1}]}", "flutter.points.0.velocity_guess"),
+    ("flutter: {points: exp}", "flutter.points"),
+    ("flutter: {points: experiment, steps_per_period: 2}", "flutter.steps_per_period"),
+    ("structure: {source: modes.txt}", "structure.source"),                       # unknown kind
+    ("structure: {source: missing.h5}", "structure.source"),                      # file not found
+    ("structure: {source: modes.csv}", "generalized_masses"),                     # CSV needs masses
+    ("structure: {source: cupydo, structural_g: -0.01}", "structure.structural_g"),
+    ("structure: {source: cupydo, modes: [0, 1]}", "structure.modes"),
+])
+def test_bad_flutter_case_names_field(tmp_path, capsys, patch, field):
+    key = patch.split(":")[0]
+    (tmp_path / "modes.csv").write_text("id,x,y,z,dx,dy,dz\n1,0,0,0,0,0,1\n")
+    lines = [ln for ln in GOOD.strip().splitlines() if not ln.startswith(key + ":")]
+    rc, err = _flutter(tmp_path, "\n".join(lines + [patch]), capsys)
+    assert rc == 2
+    assert field in err, err
+    assert "Traceback" not in err
+    assert not (tmp_path / "out").exists()     # stopped before any work
+
+
+@pytest.mark.parametrize("extra, field", [(("--mach", "0.9"), "--mach"), (("--workers", "0"), "--workers")])
+def test_bad_flutter_options(tmp_path, capsys, extra, field):
+    rc, err = _flutter(tmp_path, GOOD, capsys, *extra)
+    assert rc == 2 and field in err and not (tmp_path / "out").exists()
+
+
+def test_flutter_cli_coarse_end_to_end(tmp_path, capsys):
+    # a tiny grid and few, long steps: not accurate, it checks the pipeline and the outputs (~5 s)
+    text = """
+    name: tiny
+    geometry: {planform: agard445, section: NACA 65A004}
+    grid: {n_chord: 10, n_span: 5, dz0: 0.06, x_upstream: 4, x_downstream: 5, z_far: 4, y_outboard: 1.0}
+    steady: {max_iter: 200}
+    flutter: {points: experiment, mach: [0.96, 0.499], steps_per_period: 8, periods: 2, max_inner: 2,
+              growth: 1.3, max_samples: 5}
+    """
+    rc, err = _flutter(tmp_path, text, capsys, "--mach", "0.96")
+    out = tmp_path / "out"
+    for name in ("flutter_boundary.csv", "flutter_boundary.png", "damping_M0.960.png", "flutter.h5"):
+        assert (out / name).stat().st_size > 0, name
+    rows = read_boundary_csv(out / "flutter_boundary.csv")
+    assert len(rows) == 1 and rows[0]["mach"] == 0.96
+    assert rc in (0, 3) and rows[0]["status"] in ("ok", "failed")     # coarse: a failed search is allowed
+    if rows[0]["status"] == "ok":
+        assert rows[0]["fsi"] == pytest.approx(float(flutter_speed_index(rows[0]["flutter_speed_m_s"], 225.82)),
+                                               rel=1e-5)
+    with h5py.File(out / "flutter.h5") as f:
+        g = f["M0.960"]
+        s = g["sample_00"]
+        assert s["q"].shape == (s.attrs["n_steps"], 4) and s.attrs["velocity"] == pytest.approx(309.01)
+        assert "case_yaml" in f.attrs
