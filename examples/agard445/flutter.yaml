@@ -19,9 +19,9 @@ structure:
 flutter:
   points: experiment
   mach: [0.499, 0.678, 0.901, 0.954, 0.960, 1.072, 1.141]
-  steps_per_period: 24   # of the highest mode kept (97.67 Hz)
+  steps_per_period: 12   # of the highest mode kept (97.67 Hz): dt = 0.35 c_r/U at 309 m/s, 369 steps
   periods: 3.0           # of the lowest mode (9.54 Hz): about 4 periods of the flutter mode
-  max_inner: 4
+  max_inner: 12          # two cycles of the coupling's 6 dual-time pseudo steps
   growth: 1.1
   damping_tol: 1.0e-3
   speed_rtol: 5.0e-3

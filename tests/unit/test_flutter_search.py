@@ -188,3 +188,29 @@ def test_flutter_cli_coarse_end_to_end(tmp_path, capsys):
         s = g["sample_00"]
         assert s["q"].shape == (s.attrs["n_steps"], 4) and s.attrs["velocity"] == pytest.approx(309.01)
         assert "case_yaml" in f.attrs
+
+
+def test_problem_restores_the_steady_state():
+    # the saved steady state is put back before every response: two responses at the same speed
+    # are identical (same arithmetic from the same state), and the state after restore() is the
+    # steady one bit for bit
+    from aerotsd.flutter.search import FlutterProblem, ResponseSettings
+    from aerotsd.io.flutter_case import FlutterCase
+    from aerotsd.structure.agard445 import cupydo_modes
+
+    case = FlutterCase.model_validate(dict(
+        name="tiny", geometry=dict(planform="agard445", section="NACA 65A004"), steady=dict(max_iter=100),
+        grid=dict(n_chord=8, n_span=4, dz0=0.08, x_upstream=3, x_downstream=4, z_far=3, y_outboard=1.0)))
+    p = FlutterProblem.from_case(case.steady_case(0.96), cupydo_modes(), density=0.06339, mass_ratio=225.82,
+                                 settings=ResponseSettings(steps_per_period=6, periods=0.6, max_inner=2))
+    phi0, gam0 = p.solver.phi.copy(), p.solver.gam.copy()
+    dt1, dts1, n1 = p.time_step(300.0)
+    dt2, dts2, n2 = p.time_step(150.0)
+    assert n1 == n2 and dts1 == dts2 and dt1 == pytest.approx(2 * dt2, rel=1e-15)   # dt in c_r/U scales with V
+    assert dts1 == pytest.approx(1.0 / (6 * 97.67), rel=1e-4)                      # 6 steps per 97.67 Hz period
+    h1 = p.response(300.0).arrays()
+    h2 = p.response(300.0).arrays()
+    assert np.array_equal(h1["q"], h2["q"]) and np.array_equal(h1["Q"], h2["Q"])
+    assert not np.array_equal(p.solver.phi, phi0)
+    p.restore()
+    assert np.array_equal(p.solver.phi, phi0) and np.array_equal(p.solver.gam, gam0)

@@ -3,7 +3,8 @@
 AGARD 445.6 planform (NACA 65A004) pitching about x = 0.5 root chords at M = 0.9, k = 0.5
 (k = omega c_r / 2U): doubling every far-field distance (upstream, downstream, normal, outboard)
 changes the first-harmonic lift by less than 2 % (the issue's bound; nonreflecting far-field
-conditions plus mild stretching). Measured: 0.1 % in magnitude, 0.1 deg in phase.
+conditions plus mild stretching). Measured: 0.011 % in magnitude, 0.004 deg in phase
+(CL1 = 2.859 + 1.874i per radian).
 """
 
 import numpy as np

@@ -5,7 +5,7 @@ aspect ratio 6 and 3.08 for the AGARD 445.6 planform, both vortex-lattice values
 panel density (issue 2; the Helmbold-DATCOM formula over-predicts the rectangular wing by ~7 %).
 Tolerance 4 %: the issue's, covering the grid (24 chordwise x 16 spanwise cells) and far-field
 (10 chords) truncation of a thin-surface TSD model against an inviscid lifting-surface method.
-Measured: +2.1 % (rectangular), +1.0 % (AGARD).
+Measured: 4.720 (+1.95 %, rectangular), 3.108 (+0.90 %, AGARD).
 """
 
 import numpy as np

@@ -231,8 +231,8 @@ def test_transonic_shock_jump_relation(transonic):
     uses; the node Cp of the loads averages two faces, so it carries two intermediate values and
     is not used here).
 
-    Observed |u1 + u2 - 2u*| / (u1 - u2): 7.0 % (n = 40), 3.7 % (80), 4.1 % (160); u* = 0.2344,
-    u1 = 0.414 / 0.436, u2 = 0.068 / 0.049. The residual mismatch is physical-numerical, not a
+    Observed |u1 + u2 - 2u*| / (u1 - u2): 6.8 % (n = 40), 3.3 % (80), 3.8 % (160); u* = 0.2344,
+    u1 = 0.412 / 0.434, u2 = 0.068 / 0.049. The residual mismatch is physical-numerical, not a
     conservation defect: across the 3-4 cells of the captured shock the z-flux divergence (the
     Zierep re-expansion behind a shock on a curved wall) changes the x-flux by 0.0105 (n = 80) and
     0.0062 (n = 160), which vanishes only slowly with h. The 5 % bound is not robust to the
@@ -248,7 +248,7 @@ def test_transonic_shock_jump_relation(transonic):
 
 
 def test_transonic_shock_position_converges(transonic):
-    """Shock position x_s/c = 0.4626, 0.4671, 0.4705 on n_chord 40/80/160: changes 0.45 %, 0.34 %
+    """Shock position x_s/c = 0.4624, 0.4669, 0.4702 on n_chord 40/80/160: changes 0.45 %, 0.33 %
     of chord; the two finest differ by less than 1 % chord (the bound asked for)."""
     xs = np.array([_shocks(transonic[n])[0][0] for n in SHOCK_GRIDS])
     assert abs(xs[-1] - xs[-2]) < 0.01, xs

@@ -77,7 +77,8 @@ def load_structure(spec, base_dir: Path | None = None):
 def _settings(f) -> ResponseSettings:
     return ResponseSettings(steps_per_period=f.steps_per_period, periods=f.periods, max_inner=f.max_inner,
                             inner_tol=f.inner_tol, q_tol=f.q_tol, time_order=f.time_order, integrator=f.integrator,
-                            perturbation=f.perturbation, excite_mode=f.excite_mode, skip_fraction=f.skip_fraction)
+                            perturbation=f.perturbation, excite_mode=f.excite_mode, skip_fraction=f.skip_fraction,
+                            pseudo_levels=f.pseudo_levels, s_top=f.s_top)
 
 
 def _set_threads(n: int | None) -> None:
@@ -220,6 +221,10 @@ def run_flutter_case(case, base_dir, outdir, *, mach: list[float] | None = None,
     outdir.mkdir(parents=True, exist_ok=True)
     workers = max(1, min(int(workers), len(points)))
     threads = max(1, (os.cpu_count() or 1) // workers)
+    if workers == 1:
+        import numba
+
+        threads = numba.get_num_threads()       # in this process: as configured (NUMBA_NUM_THREADS)
     if verbose:
         print(f"flutter case '{case.name}': {len(points)} point(s), {model.n_modes} modes "
               f"({', '.join(f'{v:.2f}' for v in model.frequencies_hz)} Hz), g = {case.structure.structural_g}; "

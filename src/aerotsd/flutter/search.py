@@ -219,11 +219,13 @@ class ResponseSettings:
     skip_fraction : start of the record left out of the identification (start-up transient).
     extra_order : poles beyond 2 per structural mode in the pencil (aerodynamic lags, transients).
     min_amplitude : smallest normalised modal amplitude accepted as an aeroelastic mode.
+    pseudo_levels, s_top : dual-time pseudo steps of the internal iterations (None: the
+        defaults of ``aeroelastic_response``); max_inner should cover the pseudo-step cycle.
     """
 
-    steps_per_period: int = 24
+    steps_per_period: int = 12
     periods: float = 3.0
-    max_inner: int = 4
+    max_inner: int = 12
     inner_tol: float = 1e-3
     q_tol: float = 1e-6
     time_order: int = 2
@@ -233,6 +235,8 @@ class ResponseSettings:
     skip_fraction: float = 0.1
     extra_order: int = 2
     min_amplitude: float = 0.02
+    pseudo_levels: int | None = None
+    s_top: float | None = None
 
 
 _STATE_ARRAYS = ("phi_p", "phit_p", "phitt_p", "gam", "gkap", "wup", "wlo", "phi_up", "phi_lo")
@@ -323,11 +327,12 @@ class FlutterProblem:
         """Coupled response at ``velocity`` (m/s) from the restored steady state."""
         dt, _, n = self.time_step(velocity)
         s = self.settings
+        kw = {k: getattr(s, k) for k in ("pseudo_levels", "s_top") if getattr(s, k) is not None}
         self.restore()
         return aeroelastic_response(self.solver, self.bc, self.modes, self.model, velocity=velocity,
                                     density=self.density, c_ref=self.c_ref, dt=dt, n_steps=n, q0dot=self.q0dot,
                                     integrator=s.integrator, time_order=s.time_order, max_inner=s.max_inner,
-                                    inner_tol=s.inner_tol, q_tol=s.q_tol, log=log)
+                                    inner_tol=s.inner_tol, q_tol=s.q_tol, log=log, **kw)
 
 
 def response_damping(problem: FlutterProblem, velocity: float, log=None) -> DampingSample:

@@ -98,11 +98,14 @@ class FlutterSpec(_Model):
     mach: list[float] | None = Field(None, description="with points: experiment, the table rows to run")
     velocity_guess_factor: float = Field(1.0, gt=0.1, le=10.0,
                                          description="with points: experiment, guess = factor * measured speed")
-    steps_per_period: int = Field(24, ge=4, le=1000, description="time steps per period of the highest mode")
+    steps_per_period: int = Field(12, ge=4, le=1000, description="time steps per period of the highest mode")
     periods: float = Field(3.0, gt=0.5, le=100.0, description="record length, periods of the lowest mode")
-    max_inner: int = Field(4, ge=1, le=100)
+    max_inner: int = Field(12, ge=1, le=100)
     inner_tol: float = Field(1e-3, gt=0.0, lt=1.0)
     q_tol: float = Field(1e-6, gt=0.0, lt=1.0)
+    pseudo_levels: int | None = Field(None, ge=0, le=50, description="dual-time pseudo steps per cycle of the "
+                                                                   "internal iterations (default: the coupling's)")
+    s_top: float | None = Field(None, gt=0.0, description="largest pseudo step (default: the coupling's)")
     time_order: Literal[1, 2] = 2
     integrator: Literal["state_transition", "state_transition_zoh", "rk5"] = "state_transition"
     perturbation: float = Field(1e-4, gt=0.0, le=0.05, description="peak deflection of the excited mode, root chords")
