@@ -23,6 +23,6 @@ def test_modes_command_reports_mystran_failure(tmp_path, capsys):
     deck = write_agard445_deck(tmp_path / "agard.bdf", n_chord=4, n_span=4)
     text = deck.read_text().splitlines()
     (tmp_path / "broken.bdf").write_text("\n".join(ln for ln in text if not ln.startswith("MAT8")) + "\n")
-    rc = main(["modes", str(tmp_path / "broken.bdf")])
+    rc = main(["modes", str(tmp_path / "broken.bdf"), "--workdir", str(tmp_path / "run")])
     err = capsys.readouterr().err
     assert rc == 1 and "error:" in err and "Traceback" not in err
