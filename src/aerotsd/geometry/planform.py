@@ -17,29 +17,17 @@ from importlib.resources import files
 
 import numpy as np
 
-from .errors import GeometryError
+from .errors import GeometryError, finite_float, positive_float
 
 __all__ = ["Planform", "agard445_planform", "f5_wing_planform"]
 
 
 def _positive(value, field: str, what: str) -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise GeometryError(field, f"must be {what} > 0; got {value!r}") from None
-    if not (np.isfinite(v) and v > 0.0):
-        raise GeometryError(field, f"must be {what} > 0 (finite); got {value!r}")
-    return v
+    return positive_float(value, field, what)
 
 
 def _finite(value, field: str, what: str) -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise GeometryError(field, f"must be {what} (finite); got {value!r}") from None
-    if not np.isfinite(v):
-        raise GeometryError(field, f"must be {what} (finite); got {value!r}")
-    return v
+    return finite_float(value, field, f"{what} (finite)")
 
 
 @dataclass(frozen=True, eq=False)

@@ -31,7 +31,7 @@ from typing import Any, Callable
 import numpy as np
 from scipy.interpolate import PchipInterpolator
 
-from .errors import GeometryError
+from .errors import GeometryError, finite_float
 
 __all__ = [
     "Section",
@@ -138,13 +138,8 @@ def _outside_zero(xc: np.ndarray, inside: np.ndarray, values: np.ndarray) -> np.
 
 
 def _finite_float(value, field: str, allowed: str) -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise GeometryError(field, f"must be {allowed}; got {value!r}") from None
-    if not np.isfinite(v):
-        raise GeometryError(field, f"must be {allowed}; got {value!r}")
-    return v
+    return finite_float(value, field, allowed)
+
 
 
 # --------------------------------------------------------------------------------------------

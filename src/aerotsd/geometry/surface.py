@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import GeometryError
+from .errors import GeometryError, finite_float
 from .planform import Planform
 from .sections import Section, section_from_spec
 
@@ -18,13 +18,7 @@ __all__ = ["ControlSurface", "LiftingSurface", "GeometryError"]
 
 
 def _finite(value, field: str, what: str) -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise GeometryError(field, f"must be {what} (finite); got {value!r}") from None
-    if not np.isfinite(v):
-        raise GeometryError(field, f"must be {what} (finite); got {value!r}")
-    return v
+    return finite_float(value, field, f"{what} (finite)")
 
 
 @dataclass(frozen=True)
