@@ -214,3 +214,29 @@ def test_problem_restores_the_steady_state():
     assert not np.array_equal(p.solver.phi, phi0)
     p.restore()
     assert np.array_equal(p.solver.phi, phi0) and np.array_equal(p.solver.gam, gam0)
+
+
+def test_find_flutter_tracks_the_mode_going_unstable(monkeypatch):
+    # two modes: a 98 Hz one lightly damped at every speed (least damped below flutter) and a
+    # 13-15 Hz one whose damping falls linearly through zero at V0. Interpolating the critical
+    # damping would mix the two; tracking the mode that goes unstable makes the problem linear, so
+    # the root and frequency are exact to round-off (1e-10 relative) after few responses
+    from types import SimpleNamespace
+
+    import aerotsd.flutter.search as S
+
+    def fake(problem, v, log=None):
+        z = 0.02 * (V0 - v) / 50.0
+        f = 13.0 + 0.01 * (v - 250.0)
+        modes = (_mode(f, z), _mode(98.0, 0.004))
+        crit = min(modes, key=lambda m: m.damping_ratio)
+        return DampingSample(v, crit.damping_ratio, crit.frequency_hz, modes=modes)
+
+    monkeypatch.setattr(S, "response_damping", fake)
+    prob = SimpleNamespace(mach=0.96, density=0.06339, mass_ratio=225.82, steady_wall_time_s=0.0,
+                           model=SimpleNamespace(damping_ratios=np.zeros(2)))
+    fp = S.find_flutter(prob, 250.0)
+    assert fp.flutter_speed_m_s == pytest.approx(V0, rel=1e-10)
+    assert fp.flutter_frequency_hz == pytest.approx(13.0 + 0.01 * (V0 - 250.0), rel=1e-10)
+    assert fp.fsi == pytest.approx(float(flutter_speed_index(V0, 225.82)), rel=1e-10)
+    assert len(fp.samples) <= 6

@@ -98,6 +98,10 @@ def solve_point(case, base_dir, point, model, *, threads: int | None = None, ver
     try:
         prob = FlutterProblem.from_case(case.steady_case(point.mach), model, base_dir=base_dir, density=point.density,
                                         mass_ratio=point.mass_ratio, settings=_settings(f), x0=s.x0)
+        levels = prob.pseudo_levels
+        if log and levels and f.max_inner < levels:
+            log(f"M {point.mach:.3f}: warning: max_inner = {f.max_inner} is less than one cycle of the "
+                f"{levels} dual-time pseudo steps: the internal iterations do not converge")
         if log:
             st = prob.run.steady
             log(f"M {point.mach:.3f}: steady {st.iterations} iterations ({prob.steady_wall_time_s:.1f} s, "

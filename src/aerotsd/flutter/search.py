@@ -27,6 +27,7 @@ flutter speed index ``fsi = V / (b_s omega_alpha sqrt(mu))``, frequency ratio
 from __future__ import annotations
 
 import csv
+import inspect
 import math
 import re
 import time as _time
@@ -159,8 +160,9 @@ def identify_coupled_modes(q: np.ndarray, dt_s: float, *, order: int, skip_fract
     the residues follow per channel by least squares.
 
     q : (n_steps, n_modes) generalised coordinates; dt_s : sample interval (s).
-    Kept: oscillatory poles whose normalised amplitude (2 |R|, largest over the channels) is at
-    least ``min_amplitude`` and whose frequency lies in ``f_range`` (Hz).
+    Kept: oscillatory poles whose normalised amplitude (the largest envelope 2 |R| e^(sigma t) over
+    the window, largest over the channels: a growing mode is measured at the end of the record)
+    is at least ``min_amplitude`` and whose frequency lies in ``f_range`` (Hz).
     Returns (modes sorted by frequency, amplitudes (n_kept, n_channels) normalised).
     """
     q = np.asarray(q, float)
@@ -191,7 +193,7 @@ def identify_coupled_modes(q: np.ndarray, dt_s: float, *, order: int, skip_fract
     for sk, rk in zip(s, R):
         if sk.imag <= 1e-9 / dt:
             continue                                               # real pole or the conjugate twin
-        a = 2.0 * np.abs(rk)
+        a = 2.0 * np.abs(rk) * math.exp(min(max(sk.real, 0.0) * (N - 1) * dt, 700.0))   # envelope peak in the window
         w = abs(sk)
         f = w / (2 * math.pi)
         if a.max() < min_amplitude or not f_range[0] <= f <= f_range[1]:
@@ -311,6 +313,14 @@ class FlutterProblem:
         run = execute(prepare(case, base_dir), log=log)
         return cls.from_run(run, model, **kw)
 
+    @property
+    def pseudo_levels(self) -> int | None:
+        """Dual-time pseudo steps per cycle of the internal iterations (the coupling's default if unset)."""
+        if self.settings.pseudo_levels is not None:
+            return self.settings.pseudo_levels
+        p = inspect.signature(aeroelastic_response).parameters.get("pseudo_levels")
+        return None if p is None else p.default
+
     def restore(self) -> None:
         """Put the saved steady flow state back into the solver."""
         _restore_state(self.solver, self._state)
@@ -386,7 +396,7 @@ def response_damping(problem: FlutterProblem, velocity: float, log=None) -> Damp
 # ---- bracketing and refinement ------------------------------------------------------------------
 
 def find_zero_crossing(func, x_guess: float, *, growth: float = 1.1, max_bracket: int = 8, f_tol: float = 1e-3,
-                       x_rtol: float = 5e-3, max_evals: int = 14, x_min: float = 0.0):
+                       x_rtol: float = 5e-3, max_evals: int = 14, x_min: float = 0.0, revalue=None):
     """Zero of a function positive below and negative above its root (damping versus speed).
 
     ``func(x) -> float`` (NaN for a failed evaluation). Bracket: from ``x_guess`` step
@@ -394,7 +404,12 @@ def find_zero_crossing(func, x_guess: float, *, growth: float = 1.1, max_bracket
     ``max_bracket`` steps. Refinement: regula falsi with the Illinois modification on the
     bracket until the new value has |func| < ``f_tol`` or the bracket is narrower than
     ``x_rtol`` (relative). The root returned is the linear interpolation between the two
-    closest evaluations of opposite sign. Returns (root, evaluations [(x, f)]); raises
+    closest evaluations of opposite sign.
+
+    ``revalue(x, x_other) -> float`` (optional): the value at an evaluated x to interpolate with
+    when the other end of the bracket is x_other (the sign of func decides the bracket; the
+    flutter search interpolates the damping of the mode going unstable, which on the stable side
+    need not be the least damped one). Returns (root, evaluations [(x, f)]); raises
     :class:`FlutterSearchError` (with the evaluations) if no sign change or a failed evaluation.
     """
     evals: list[tuple[float, float]] = []
@@ -424,24 +439,33 @@ def find_zero_crossing(func, x_guess: float, *, growth: float = 1.1, max_bracket
                                  f"(factor {growth})", evals)
     if fb == 0.0:
         return b, evals
-    # regula falsi (Illinois) on [a, b], fa, fb of opposite sign
-    fa_w, fb_w, side = fa, fb, 0
+    stored = dict(evals)
+
+    def val(x, other):
+        return stored[x] if revalue is None else float(revalue(x, other))
+
+    # regula falsi (Illinois) on [a, b], fa, fb of opposite sign; wa, wb: Illinois weights
+    wa = wb = 1.0
+    side = 0
     while len(evals) < max_evals:
         if abs(b - a) <= x_rtol * min(abs(a), abs(b)):
             break
-        c = (a * fb_w - b * fa_w) / (fb_w - fa_w)
+        ga, gb = wa * val(a, b), wb * val(b, a)
+        c = (a * gb - b * ga) / (gb - ga)
         fc = ev(c)
-        if abs(fc) < f_tol or fc == 0.0:
+        stored[c] = fc
+        same_as_b = (fc > 0.0) == (fb > 0.0)
+        if fc == 0.0 or abs(val(c, a if same_as_b else b)) < f_tol:
             break
-        if (fc > 0.0) == (fb > 0.0):
-            b, fb, fb_w = c, fc, fc
+        if same_as_b:
+            b, fb, wb = c, fc, 1.0
             if side == -1:
-                fa_w *= 0.5
+                wa *= 0.5
             side = -1
         else:
-            a, fa, fa_w = c, fc, fc
+            a, fa, wa = c, fc, 1.0
             if side == 1:
-                fb_w *= 0.5
+                wb *= 0.5
             side = 1
     return _interpolated_root(evals), evals
 
@@ -469,6 +493,21 @@ def _interpolated_root(evals, values=None):
     return float(x), float(v[i] + w * (v[j] - v[i]))
 
 
+def _tracked_mode(stable: DampingSample, unstable: DampingSample, match: float = 0.25):
+    """(damping, frequency) in ``stable`` of the mode nearest in frequency (within ``match``,
+    relative) to the critical mode of ``unstable``; its critical mode if none is that near."""
+    fu = unstable.frequency_hz
+    near = [m for m in stable.modes if m.damping_ratio > 0.0 and abs(m.frequency_hz - fu) <= match * fu]
+    if not near:
+        return stable.damping_ratio, stable.frequency_hz
+    m = min(near, key=lambda m: abs(m.frequency_hz - fu))
+    return m.damping_ratio, m.frequency_hz
+
+
+def _tracked_damping(stable: DampingSample, unstable: DampingSample) -> float:
+    return _tracked_mode(stable, unstable)[0]
+
+
 def _tracked_root(samples, match: float = 0.25) -> tuple[float, float]:
     """Flutter speed and frequency between the closest stable / unstable pair of samples.
 
@@ -482,11 +521,7 @@ def _tracked_root(samples, match: float = 0.25) -> tuple[float, float]:
     if not pos or not neg:
         raise FlutterSearchError("no pair of responses of opposite damping sign", samples)
     a, b = min(((p, n) for p in pos for n in neg), key=lambda pn: abs(pn[0].velocity - pn[1].velocity))
-    za, fa = a.damping_ratio, a.frequency_hz
-    near = [m for m in a.modes if m.damping_ratio > 0.0 and abs(m.frequency_hz - b.frequency_hz) <= match * b.frequency_hz]
-    if near:
-        m = min(near, key=lambda m: abs(m.frequency_hz - b.frequency_hz))
-        za, fa = m.damping_ratio, m.frequency_hz
+    za, fa = _tracked_mode(a, b, match)
     w = za / (za - b.damping_ratio)
     return a.velocity + w * (b.velocity - a.velocity), fa + w * (b.frequency_hz - fa)
 
@@ -511,13 +546,19 @@ def find_flutter(problem: FlutterProblem, v_guess: float, *, growth: float = 1.1
     def damping(v):
         smp = response_damping(problem, v, log=log)
         samples.append(smp)
+        by_speed[float(v)] = smp
         if smp.error and log:
             log(f"  M {problem.mach:.3f}  V {v:7.2f} m/s: {smp.error}")
         return smp.damping_ratio
 
+    def revalue(v, v_other):
+        s, o = by_speed[v], by_speed[v_other]
+        return _tracked_damping(s, o) if s.damping_ratio > 0.0 >= o.damping_ratio else s.damping_ratio
+
+    by_speed: dict[float, DampingSample] = {}
     try:
         find_zero_crossing(damping, v_guess, growth=growth, max_bracket=max_bracket, f_tol=damping_tol,
-                           x_rtol=speed_rtol, max_evals=max_samples)
+                           x_rtol=speed_rtol, max_evals=max_samples, revalue=revalue)
     except FlutterSearchError as exc:
         bad = [s for s in samples if s.error]
         msg = str(exc).replace("evaluation at", "response at") + (f": {bad[-1].error}" if bad else "")

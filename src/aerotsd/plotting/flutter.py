@@ -11,11 +11,17 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 
+def _near(sample, f_ref, match=0.25):
+    near = [m for m in sample.modes if abs(m.frequency_hz - f_ref) <= match * f_ref]
+    return min(near, key=lambda m: abs(m.frequency_hz - f_ref)) if near else None
+
+
 def plot_damping(point, path: Path) -> Path:
     """Damping ratio (left) and frequency (right) of the identified modes against speed (m/s).
 
-    Filled markers: the critical mode of each response; open markers: the other modes kept;
-    the vertical line marks the flutter speed (if found).
+    Open grey markers: every mode kept; filled: the critical (least damped) mode of each response;
+    line: the flutter mode (in each response the mode nearest the flutter frequency, within 25 %);
+    crosses: the log-decrement cross-check; dashed: the flutter speed (if found).
     """
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 4))
     samples = sorted((s for s in point.samples if s.history is not None), key=lambda s: s.velocity)
@@ -24,12 +30,16 @@ def plot_damping(point, path: Path) -> Path:
             ax1.plot(s.velocity, m.damping_ratio, "o", mfc="none", color="0.6", ms=4)
             ax2.plot(s.velocity, m.frequency_hz, "o", mfc="none", color="0.6", ms=4)
     ok = [s for s in samples if math.isfinite(s.damping_ratio)]
-    v = [s.velocity for s in ok]
-    ax1.plot(v, [s.damping_ratio for s in ok], "o-", color="C0", label="critical mode")
+    ax1.plot([s.velocity for s in ok], [s.damping_ratio for s in ok], "o", color="C0", ms=5, label="critical mode")
+    ax2.plot([s.velocity for s in ok], [s.frequency_hz for s in ok], "o", color="C0", ms=5)
+    if math.isfinite(point.flutter_frequency_hz):
+        tr = [(s.velocity, _near(s, point.flutter_frequency_hz)) for s in ok]
+        tr = [(v, m) for v, m in tr if m is not None]
+        ax1.plot([v for v, _ in tr], [m.damping_ratio for _, m in tr], "-", color="C0", label="flutter mode")
+        ax2.plot([v for v, _ in tr], [m.frequency_hz for _, m in tr], "-", color="C0")
     ld = [(s.velocity, s.log_decrement_damping) for s in ok if s.log_decrement_damping is not None]
     if ld:
         ax1.plot(*zip(*ld), "x", color="C3", label="log decrement")
-    ax2.plot(v, [s.frequency_hz for s in ok], "o-", color="C0")
     ax1.axhline(0.0, color="k", lw=0.8)
     for ax in (ax1, ax2):
         if math.isfinite(point.flutter_speed_m_s):
@@ -39,7 +49,7 @@ def plot_damping(point, path: Path) -> Path:
     ax1.set_ylabel("damping ratio")
     ax2.set_ylabel("frequency (Hz)")
     lo = min([s.damping_ratio for s in ok] + [-0.01])
-    ax1.set_ylim(max(lo, -0.1) - 0.005, 0.1)
+    ax1.set_ylim(max(lo, -0.15) - 0.005, 0.2)
     ax1.legend(fontsize=8)
     title = f"M = {point.mach:.3f}, rho = {point.density:.4g} kg/m^3"
     if math.isfinite(point.flutter_speed_m_s):
@@ -66,16 +76,16 @@ def plot_boundary(points, path: Path, experiment=None) -> Path:
         a1.plot(m, [p.fsi for p in pts], "o-", color="C0", label="aerotsd (TSD)")
         a2.plot(m, [p.freq_ratio for p in pts], "o-", color="C0", label="aerotsd (TSD)")
     failed = [p.mach for p in points if p.status != "ok"]
-    for mf in failed:
+    for k, mf in enumerate(failed):
         for ax in (a1, a2):
-            ax.axvline(mf, color="C3", ls=":", lw=1)
+            ax.axvline(mf, color="C3", ls=":", lw=1, label="failed point" if k == 0 else None)
     a1.set_ylabel(r"flutter speed index $V / (b_s \omega_\alpha \sqrt{\mu})$")
     a2.set_ylabel(r"frequency ratio $\omega_f / \omega_\alpha$")
     a2.set_xlabel("Mach number")
     for ax in (a1, a2):
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
-    a1.set_title("AGARD 445.6 weakened model 3 flutter boundary" + (" (dotted: failed points)" if failed else ""))
+    a1.set_title("AGARD 445.6 weakened model 3: flutter boundary", fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
