@@ -52,3 +52,16 @@ def test_vertical_block_matches_horizontal_mapped():
     # fin side force along -y equals the wing lift: same discrete problem, mapped
     assert f_v[1] == pytest.approx(-f_h[2], rel=1e-12)
     assert abs(f_v[2]) < 1e-15 and abs(f_h[1]) < 1e-15
+
+
+def test_given_mode_shape_motion_equals_the_built_in_pitch():
+    """A motion given as a mode shape h(x, y) (boundary.function_shape) with h = -(x - x_p) is the
+    rigid pitch: the same deflection and cell-averaged slope, to round-off."""
+    from aerotsd.tsd.boundary import function_shape, pitch_shape
+
+    spec = GridSpec(n_chord=8, n_span=4, x_upstream=3, x_downstream=4, z_far=3, dz0=0.05, y_outboard=1.0)
+    g = build_sheared_grid(spec, lambda y: 0.5 * y, lambda y: 1 - 0.3 * y, lambda y: 0.5 + 0 * y,
+                           lambda y: -0.3 + 0 * y, 1.0)
+    a, b = function_shape(g, "mode", lambda x, y: -(x - 0.3)), pitch_shape(g, 0.3)
+    assert np.allclose(a.h, b.h, atol=1e-14) and np.allclose(a.slope, b.slope, atol=1e-12)
+    assert np.abs(a.slope).max() == pytest.approx(1.0)
