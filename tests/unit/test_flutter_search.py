@@ -240,3 +240,20 @@ def test_find_flutter_tracks_the_mode_going_unstable(monkeypatch):
     assert fp.flutter_frequency_hz == pytest.approx(13.0 + 0.01 * (V0 - 250.0), rel=1e-10)
     assert fp.fsi == pytest.approx(float(flutter_speed_index(V0, 225.82)), rel=1e-10)
     assert len(fp.samples) <= 6
+
+
+def test_structure_frequencies_override_keeps_shapes_and_masses():
+    """structure.frequencies_hz on a cupydo/plate/HDF5 source replaces the natural frequencies
+    (e.g. Yates' FE values) and keeps mode shapes and generalised masses exactly."""
+    from aerotsd.flutter.boundary import load_structure
+    from aerotsd.io.flutter_case import StructureSpec
+    from aerotsd.structure.agard445 import cupydo_modes
+
+    yates = [9.5992, 38.1650, 48.3482, 91.5448]
+    base = cupydo_modes()
+    m = load_structure(StructureSpec(source="cupydo", frequencies_hz=yates))
+    assert np.array_equal(m.frequencies_hz, yates)
+    assert np.array_equal(m.generalized_masses, base.generalized_masses)
+    assert np.array_equal(m.mode_shapes, base.mode_shapes)
+    with pytest.raises(ValueError, match="structure.frequencies_hz"):
+        load_structure(StructureSpec(source="cupydo", frequencies_hz=yates[:3]))

@@ -14,6 +14,8 @@ with the experiment) and ``flutter.h5`` (resolved case, every sample's histories
 
 from __future__ import annotations
 
+import dataclasses
+
 import csv
 import json
 import math
@@ -71,7 +73,17 @@ def load_structure(spec, base_dir: Path | None = None):
         if max(modes) >= model.n_modes:
             raise ValueError(f"structure.modes: mode {max(modes) + 1} requested, the model has {model.n_modes}")
         model = model.select(modes)
+    if spec.frequencies_hz is not None and suffix_of(spec.source) != ".csv":
+        # frequencies replaced, shapes and generalised masses kept (e.g. Yates' FE frequencies)
+        if len(spec.frequencies_hz) != model.n_modes:
+            raise ValueError(f"structure.frequencies_hz: {len(spec.frequencies_hz)} values for {model.n_modes} modes")
+        model = dataclasses.replace(model, frequencies_hz=np.asarray(spec.frequencies_hz, float),
+                                    source=model.source + "; frequencies replaced by structure.frequencies_hz")
     return model.with_damping(structural_g=spec.structural_g)
+
+
+def suffix_of(source: str) -> str:
+    return Path(source).suffix.lower() if source not in ("cupydo", "agard_plate") else ""
 
 
 def _settings(f) -> ResponseSettings:

@@ -1,0 +1,28 @@
+# AGARD 445.6 weakened model 3: flutter boundary from coupled time responses (aerotsd flutter).
+# The experimental points (Yates 1987, data/agard445/flutter_experiment.csv) at their density and
+# mass ratio; the speed bracket starts at the measured speed and is expanded / refined on the
+# computed damping only. See README.md in this folder for what to expect.
+name: agard445_flutter_yates_frequencies
+geometry:
+  planform: agard445
+  section: NACA 65A004
+grid:
+  n_chord: 24
+  n_span: 12
+  dz0: 0.0208333     # 0.5 / n_chord root chords
+steady:
+  max_iter: 3000
+  tol: 1.0e-5
+structure:
+  source: cupydo     # CUPyDO shapes and generalised masses ...
+  frequencies_hz: [9.5992, 38.1650, 48.3482, 91.5448]   # ... with Yates' FE frequencies (structure.md), as the seed used
+  structural_g: 0.0
+flutter:
+  points: experiment
+  mach: [0.499, 0.678, 0.901, 0.954, 0.960]
+  steps_per_period: 12   # of the highest mode kept (97.67 Hz): dt = 0.35 c_r/U at 309 m/s, 369 steps
+  periods: 3.0           # of the lowest mode (9.54 Hz): about 4 periods of the flutter mode
+  max_inner: 12          # two cycles of the coupling's 6 dual-time pseudo steps
+  growth: 1.1
+  damping_tol: 1.0e-3
+  speed_rtol: 5.0e-3
