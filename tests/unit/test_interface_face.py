@@ -21,7 +21,6 @@ def test_interface_ghost_plane_reproduces_the_undivided_block():
     g = build_sheared_grid(spec, lambda y: 0.5 * y, lambda y: 1 - 0.3 * y, lambda y: 0.5 + 0 * y,
                            lambda y: -0.3 + 0 * y, 1.2)
     whole = BlockSolver(g, nasa_ames(0.8))
-    z = np.zeros((g.ni, g.nj))
     slope = np.where(g.surf == 1, 0.04 * (1 - 2 * g.xi[:, None]), 0.0)
     solve_steady(whole, SurfaceCondition(g, slope, -slope, np.radians(1.0)), SteadyControls(max_iter=150))
     sch = TIME_SCHEMES[1]

@@ -16,9 +16,9 @@ from aerotsd.grid.sheared import WAKE, WING, GridSpec, build_sheared_grid
 from aerotsd.tsd import kernels as K
 from aerotsd.tsd.boundary import SurfaceCondition, pitch_shape, surface_slopes
 from aerotsd.tsd.coefficients import TIME_SCHEMES, nasa_ames
-from aerotsd.tsd.loads import HarmonicAccumulator, compute_loads
+from aerotsd.tsd.loads import compute_loads
 from aerotsd.tsd.march import SinusoidalMotion, SteadyControls, run_forced, solve_steady
-from aerotsd.tsd.solver import BlockSolver, SolverDivergence
+from aerotsd.tsd.solver import BlockSolver
 
 
 @pytest.fixture(scope="module", autouse=True)
@@ -347,43 +347,12 @@ def _theodorsen(k, a=-0.5):
     return cl, cm
 
 
-def _march_dual_time(solver, bc, motion, steps_per_cycle, n_cycles, inner_tol, max_inner=400,
-                     levels=6, s_top=10.0, time_order=2, x_ref=0.25):
-    """run_forced's march (same time levels, motion, loads and first harmonics over the last
-    cycle) with the inner iterations of each step converged by a cycled pseudo-time step:
-    BlockSolver.iterate(dt, scheme, tau=...) adds 1/(J tau) to the implicit operator only, so the
-    converged step is the same; s = J tau runs geometrically from (dz_min/2)^2 to s_top over
-    `levels` iterations (the steady ADI sequence). Inner iterations stop when the RMS residual
-    has dropped by `inner_tol` from the step's first iteration."""
-    g = solver.grid
-    sch = TIME_SCHEMES[time_order]
-    dt = 2.0 * np.pi / motion.omega / steps_per_cycle
-    taus = np.geomspace((0.5 * float(np.min(g.dz))) ** 2, s_top, levels) / float(np.max(g.J_n))
-    acc = HarmonicAccumulator(motion.omega)
-    solver.reset_history()
-    nsteps = steps_per_cycle * n_cycles
-    inner = []
-    for n in range(nsteps):
-        t = (n + 1) * dt
-        solver.begin_step()
-        q, qdot = motion(t)
-        solver.set_surface_bc(*bc.evaluate(q, qdot))
-        r0 = None
-        for m in range(max_inner):
-            info = solver.iterate(dt, sch, tau=float(taus[m % levels]))
-            if r0 is None:
-                r0 = info.rms
-            elif info.rms <= inner_tol * r0:
-                break
-        inner.append(m + 1)
-        if n >= nsteps - steps_per_cycle:
-            L = compute_loads(solver, dt, sch, x_ref=x_ref)
-            acc.add(t, q=q, cl=L.cl, cm=L.cm)
-    res = acc.result()
-    q1 = res.pop("q")[0]
-    out = {k: v / q1 for k, v in res.items()}
-    out["inner"] = np.array(inner)
-    return out
+def _march_dual_time(solver, bc, motion, steps_per_cycle, n_cycles, inner_tol, max_inner=400):
+    """run_forced with its dual-time internal iterations converged to ``inner_tol`` (pseudo step
+    cycled over 6 levels up to s = 10, the steady ADI sequence); first harmonics of the last cycle."""
+    h = run_forced(solver, bc, motion, steps_per_cycle=steps_per_cycle, n_cycles=n_cycles, n_harmonic_cycles=1,
+                   time_order=2, max_inner=max_inner, inner_tol=inner_tol, pseudo_levels=6, s_top=10.0)
+    return dict(h.harmonics, inner=np.array(h.inner))
 
 
 def _pitch_case(grid, k):

@@ -153,24 +153,39 @@ class Case(_Model):
     @field_validator("name")
     @classmethod
     def _name(cls, v):
-        if not v or any(c in v for c in "/\\"):
-            raise ValueError("must be a non-empty name without path separators")
-        return v
+        return check_name(v)
+
+
+def check_name(v: str) -> str:
+    """A case name is used as a folder name: non-empty, no path separators."""
+    if not v or any(c in v for c in "/\\"):
+        raise ValueError("must be a non-empty name without path separators")
+    return v
 
 
 def _format(err: ValidationError) -> str:
+    """One line per error, ``  dotted.field: message (got ...)``; of a union (points: "experiment"
+    or a list) only the branch that matches the input's type is reported."""
+    errs = err.errors()
+    locs = [tuple(str(p) for p in e["loc"]) for e in errs]
     lines = []
-    for e in err.errors():
-        loc = ".".join(str(p) for p in e["loc"] if not str(p).startswith(("Trapezoid", "AspectRatio", "Stations")))
-        msg = e["msg"]
-        if e["type"] == "extra_forbidden":
-            msg = "unknown key (not allowed here)"
-        lines.append(f"  {loc}: {msg}" + (f" (got {e['input']!r})" if e["type"] != "missing" and not isinstance(e.get("input"), dict) else ""))
+    for e, loc in zip(errs, locs):
+        b = next((i for i, p in enumerate(loc) if p.startswith(("literal[", "list["))), None)
+        if b is not None and any(o[:b] == loc[:b] and o != loc for o in locs):
+            # a union: keep the branch of the input's type (a string -> the literal, else the list)
+            text = isinstance(e.get("input"), str)
+            if loc[b].startswith("literal[") != text:
+                continue
+        name = ".".join(p for p in loc if not p.startswith(("literal[", "list[", "function-", "Trapezoid",
+                                                               "AspectRatio", "Stations", "Coefficients")))
+        msg = "unknown key (not allowed here)" if e["type"] == "extra_forbidden" else e["msg"]
+        got = e["type"] != "missing" and not isinstance(e.get("input"), dict)
+        lines.append(f"  {name}: {msg}" + (f" (got {e['input']!r})" if got else ""))
     return "\n".join(lines)
 
 
-def load_case(path: str | Path) -> tuple[Case, Path]:
-    """Read and validate a case file; returns the case and its folder (for relative files)."""
+def read_case_file(path: str | Path, model, kind: str = "case", sections: str = "name, flow, geometry, ..."):
+    """Read a YAML case file and validate it against the pydantic ``model``; errors name the field."""
     p = Path(path)
     if not p.is_file():
         raise CaseError(f"case file not found: {p}")
@@ -179,11 +194,16 @@ def load_case(path: str | Path) -> tuple[Case, Path]:
     except yaml.YAMLError as exc:
         raise CaseError(f"{p}: not valid YAML: {exc}") from None
     if not isinstance(data, dict):
-        raise CaseError(f"{p}: the case must be a mapping of sections (name, flow, geometry, ...)")
+        raise CaseError(f"{p}: the case must be a mapping of sections ({sections})")
     try:
-        return Case.model_validate(data), p.parent
+        return model.model_validate(data), p.parent
     except ValidationError as exc:
-        raise CaseError(f"{p}: invalid case:\n{_format(exc)}") from None
+        raise CaseError(f"{p}: invalid {kind}:\n{_format(exc)}") from None
+
+
+def load_case(path: str | Path) -> tuple[Case, Path]:
+    """Read and validate a case file; returns the case and its folder (for relative files)."""
+    return read_case_file(path, Case)
 
 
 def case_to_yaml(case: Case) -> str:

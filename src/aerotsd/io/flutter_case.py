@@ -10,9 +10,10 @@ from pathlib import Path
 from typing import Literal
 
 import yaml
-from pydantic import Field, ValidationError, field_validator, model_validator
+from pydantic import Field, field_validator, model_validator
 
-from .case import Block, Case, CaseError, Coefficients, Geometry, Grid, SteadyRun, _Model
+from .case import (Block, Case, CaseError, Coefficients, Geometry, Grid, SteadyRun, _Model, check_name,
+                   read_case_file)
 
 __all__ = ["FlutterCase", "FlutterFlow", "StructureSpec", "PlateSpec", "FlutterSpec", "FlutterPointSpec",
            "load_flutter_case", "flutter_case_to_yaml", "CaseError"]
@@ -153,9 +154,7 @@ class FlutterCase(_Model):
     @field_validator("name")
     @classmethod
     def _name(cls, v):
-        if not v or any(c in v for c in "/\\"):
-            raise ValueError("must be a non-empty name without path separators")
-        return v
+        return check_name(v)
 
     def resolved_points(self, mach: list[float] | None = None) -> list[FlutterPointSpec]:
         """Flutter points in order; ``mach`` restricts them (each must match one, else CaseError)."""
@@ -185,46 +184,14 @@ class FlutterCase(_Model):
             run=dict(kind="steady", steady=self.steady.model_dump()), output=dict(plots=False)))
 
 
-def _format(err: ValidationError) -> str:
-    """One line per error, ``  dotted.field: message (got ...)``; of a union (points: "experiment"
-    or a list) only the branch that matches the input's type is reported."""
-    errs = err.errors()
-    locs = [tuple(str(p) for p in e["loc"]) for e in errs]
-    lines = []
-    for e, loc in zip(errs, locs):
-        b = next((i for i, p in enumerate(loc) if p.startswith(("literal[", "list["))), None)
-        if b is not None and any(o[:b] == loc[:b] and o != loc for o in locs):
-            # a union: keep the branch of the input's type (a string -> the literal, else the list)
-            text = isinstance(e.get("input"), str)
-            if loc[b].startswith("literal[") != text:
-                continue
-        name = ".".join(p for p in loc if not p.startswith(("literal[", "list[", "function-", "Trapezoid",
-                                                               "AspectRatio", "Stations", "Coefficients")))
-        msg = "unknown key (not allowed here)" if e["type"] == "extra_forbidden" else e["msg"]
-        got = e["type"] != "missing" and not isinstance(e.get("input"), dict)
-        lines.append(f"  {name}: {msg}" + (f" (got {e['input']!r})" if got else ""))
-    return "\n".join(lines)
-
-
 def load_flutter_case(path: str | Path) -> tuple[FlutterCase, Path]:
     """Read and validate a flutter case file; returns the case and its folder (for relative files).
 
     A modes file named in ``structure.source`` (or ``structure.bdf``) must exist, relative to
     the case folder.
     """
+    case, folder = read_case_file(path, FlutterCase, "flutter case", "name, geometry, structure, flutter, ...")
     p = Path(path)
-    if not p.is_file():
-        raise CaseError(f"case file not found: {p}")
-    try:
-        data = yaml.safe_load(p.read_text())
-    except yaml.YAMLError as exc:
-        raise CaseError(f"{p}: not valid YAML: {exc}") from None
-    if not isinstance(data, dict):
-        raise CaseError(f"{p}: the case must be a mapping of sections (name, geometry, structure, flutter, ...)")
-    try:
-        case = FlutterCase.model_validate(data)
-    except ValidationError as exc:
-        raise CaseError(f"{p}: invalid flutter case:\n{_format(exc)}") from None
     s = case.structure
     for key, val in (("source", s.source if s.source not in ("cupydo", "agard_plate") else None), ("bdf", s.bdf)):
         if val is not None and not (p.parent / val).is_file():

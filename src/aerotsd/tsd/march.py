@@ -55,7 +55,6 @@ def solve_steady(solver: BlockSolver, bc: SurfaceCondition, controls: SteadyCont
     dts = steady_dt_cycle(solver, c)
     sch = TIME_SCHEMES[1]
     t0 = _time.perf_counter()
-    r_first = None
     solver.steady_upstream = True
     try:
         _steady_loop(solver, c, h, dts, sch, log)

@@ -9,7 +9,7 @@ times a divergence matrix, the wake-jump chain as an explicit matrix) and solved
 `scipy.sparse.linalg.spsolve`.
 
 State is read from a `BlockSolver` (phi_p interior, hist, gam, gam_hist, wup, wlo, grid,
-coefficients, face kinds, bt_scale) and never written: where `BlockSolver.compute_residual`
+coefficients, face kinds) and never written: where `BlockSolver.compute_residual`
 updates ``gam``, ``gkap``, the ghost layers and its work arrays in place, these functions work
 on copies. Interface faces are not supported (their ghost edges depend on fill history).
 
@@ -23,7 +23,7 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.linalg import spsolve
 
-from .kernels import ANTISYMMETRY, FARFIELD, INTERFACE, OPEN, SYMMETRY, WAKE, WING
+from .kernels import ANTISYMMETRY, FARFIELD, INTERFACE, SYMMETRY, WAKE, WING
 
 # d(phi_ghost)/d(phi_boundary node) per face kind; far field = linear extrapolation
 GAIN = {SYMMETRY: 1.0, ANTISYMMETRY: -1.0, FARFIELD: 2.0}
@@ -320,8 +320,7 @@ def reference_factors(solver, dt, scheme, steady=False, tau=None):
     linearises only its own differences (phi_eta in F1^, phi_xi and (1 + H phi_x) in F2^
     frozen), with frozen switch weights w; ghosts enter through d(ghost)/d(boundary node)
     only; the supersonic EO part leaving boundary face 0 and entering boundary face ni is not
-    differentiated; far-field terms keep only their phi_t derivative by their own node; the
-    boundary-face B term is not scaled by ``solver.bt_scale`` (interior faces are).
+    differentiated; far-field terms keep only their phi_t derivative by their own node.
     `steady` only selects gkap (1 in steady flow), as in `BlockSolver.update_wake`; `tau` as
     in `reference_factored_solve`.
     """
@@ -337,7 +336,7 @@ def reference_factors(solver, dt, scheme, steady=False, tau=None):
     _, Pf, Mf, w, sx0, sx1 = _x_faces(solver, p, zero_t, ct0_dt)
     _, Qy, sy0, sy1 = _y_faces(solver, p, zero_t, ct0_dt)
     _, gkap = reference_wake(solver, dt, scheme, steady)
-    Bt = c.B * ct0_dt * solver.bt_scale
+    Bt = c.B * ct0_dt
     # s = J dt^2 / (A ctt0), with an optional pseudo-time term: 1/s = A ctt0/(J dt^2) + 1/(J tau)
     inv_sfac = c.A * scheme.ctt[0] / dt**2 + (0.0 if tau is None else 1.0 / tau)
     s = (g.J_n / inv_sfac)[:, :, None] * np.ones(shape)

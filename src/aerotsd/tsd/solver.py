@@ -95,7 +95,6 @@ class BlockSolver:
         # ghost planes of interface faces, filled from outside (multiblock exchange)
         self.ghost = {f: None for f in FACES if default[f] == "interface"}
         self.step_count = 0
-        self.bt_scale = 1.0
 
     # ---- state access ---------------------------------------------------------------------
     @property
@@ -208,7 +207,7 @@ class BlockSolver:
         """
         g, c = self.grid, self.c
         sfac = 1.0 / (c.A * scheme.ctt[0] / (dt * dt) + (0.0 if tau is None else 1.0 / tau))
-        Bt = c.B * scheme.ct[0] / dt * self.bt_scale
+        Bt = c.B * scheme.ct[0] / dt
         ct0_dt = scheme.ct[0] / dt
         w = self.work
         K.scaled_copy(self.R, g.J_n, sfac, w)   # s R; s varies along xi lines off the chord
