@@ -37,7 +37,9 @@ FACES = {
                      ymax="antisymmetry", zmin="symmetry", zmax="antisymmetry"),
 }
 TIMES = {"steady": (1, True), "order1": (1, False), "order2": (2, False)}
-MACHS = (0.5, 0.95, 1.1)      # subsonic, transonic (supersonic pockets), supersonic stream
+# subsonic, transonic (supersonic pockets), supersonic stream (Cartesian type switch, the
+# default there) and supersonic stream with the sheared-flux switch
+MACHS = (0.5, 0.95, 1.1, "1.1-sheared")
 DT = 0.05
 
 
@@ -49,7 +51,10 @@ def grid():
 
 
 def random_solver(grid, mach, faces, seed):
-    sv = BlockSolver(grid, C.nasa_ames(mach), FACES[faces])
+    sheared = isinstance(mach, str)
+    sv = BlockSolver(grid, C.nasa_ames(float(str(mach).split("-")[0])), FACES[faces])
+    if sheared:
+        sv.cartesian_switch = False
     rng = np.random.default_rng(seed)
     amp = 0.01
     sv.phi_p[...] = amp * rng.standard_normal(sv.phi_p.shape)
@@ -91,7 +96,7 @@ def test_residual_and_af_step(grid, mach, time, faces):
     assert rel(R, R_ref) <= RTOL
 
     # the state exercises the branch it is meant to
-    if mach < 0.9:
+    if float(str(mach).split("-")[0]) < 0.9:
         assert not np.any(sv.Mx < 0.0), "subsonic state expected"
     else:
         assert np.any(sv.Mx < 0.0) and np.any(sv.Px > 0.0), "mixed sub/supersonic faces expected"
@@ -135,7 +140,7 @@ def test_each_sweep(grid, mach, time, faces):
     solve = lambda L, r: spsolve(L.tocsc(), r.ravel()).reshape(g.shape)
 
     w = b.copy()
-    K.xi_sweep(w, sv.Px, sv.Mx, sv.sx0, sv.sx1, g.dxi, g.J_n, sfac, c.B * ct0_dt)
+    K.xi_sweep(w, sv.Px, sv.Mx, sv.Wx, sv.sx0, sv.sx1, g.dxi, g.J_n, sfac, c.B * ct0_dt)
     assert rel(w, solve(Lx, b)) <= RTOL
     w = b.copy()
     K.eta_sweep(w, sv.Qy, sv.sy0, sv.sy1, g.dy, g.J_n, sfac)

@@ -1,5 +1,5 @@
 """Verification of the TSD flow solver in its quasi-2-D limit: flat-plate lift slope and its grid
-convergence, exact up/down symmetry of symmetric sections, a captured transonic shock (position,
+convergence (subsonic against 2 pi / beta, supersonic against Ackeret), exact up/down symmetry of symmetric sections, a captured transonic shock (position,
 jump relation, discrete conservation) and the pitching flat plate against Theodorsen's theory,
 with a time-step convergence check of the second-order time differencing.
 
@@ -107,6 +107,35 @@ def test_flat_plate_lift_slope_and_grid_convergence():
     order = np.log2(d1 / d2)
     # observed 1.26; >= 1 asks for at least first-order convergence of the circulation
     assert order > 1.0, order
+
+
+@pytest.mark.parametrize("mach", [1.2, 1.5])
+def test_supersonic_flat_plate_matches_ackeret(mach):
+    """Supersonic free stream, alpha = 0.5 deg, far field 10 chords, n_chord 20/40/80, steady
+    solve by time marching (method "auto"), Cartesian EO switch. Linear theory (Ackeret):
+    cl_alpha = 4 / sqrt(M^2 - 1), lift at mid-chord so cm_c/4 = -cl/4; the linear TSD is that
+    theory exactly, so the error is discretisation only.
+
+    Observed cl_alpha errors +1.39/+0.85/+0.56 % (M 1.2) and +1.47/+0.82/+0.47 % (M 1.5),
+    cm_c/4 -6.1/-2.9/-1.3 % and -5.6/-2.8/-1.3 %: first-order convergence, the backward
+    (upwind) differences of the supersonic zone. Bounds: 1 % (cl) and 2 % (cm) on n_chord 80,
+    monotone convergence, observed order of the cm error in 0.7-1.5.
+    """
+    exact = 4.0 / np.sqrt(mach**2 - 1.0)
+    cla, cma = [], []
+    for n in (20, 40, 80):
+        solver, hist = _steady(_grid(n, far=10.0), mach, flat_plate(), 0.5, max_iter=6000, tol=1e-8)
+        assert hist.converged, (n, hist.rms[-1])
+        loads = compute_loads(solver, None, None)
+        cla.append(loads.CL / np.radians(0.5))
+        cma.append(loads.CM / np.radians(0.5))
+    ecl = np.array(cla) / exact - 1.0
+    ecm = np.array(cma) / (-exact / 4.0) - 1.0
+    assert abs(ecl[2]) < 0.01 and abs(ecm[2]) < 0.02, (ecl, ecm)
+    assert np.all(np.abs(np.diff(np.abs(ecl))) > 0) and abs(ecl[0]) > abs(ecl[1]) > abs(ecl[2]), ecl
+    assert abs(ecm[0]) > abs(ecm[1]) > abs(ecm[2]), ecm
+    order = np.log2((cma[1] - cma[0]) / (cma[2] - cma[1]))
+    assert 0.7 < order < 1.5, order
 
 
 def test_flat_plate_far_field_error_is_first_order_in_distance():

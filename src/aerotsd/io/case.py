@@ -94,6 +94,10 @@ class SteadyRun(_Model):
     max_iter: int = Field(3000, ge=1)
     tol: float = Field(1e-5, gt=0.0, lt=1.0, description="relative drop of the RMS residual")
     s_max: float | None = Field(None, gt=0.0, description="largest pseudo step s = J dt^2/A; default 1000 M^2 in [10, 400]")
+    method: Literal["auto", "pseudo", "time"] = Field(
+        "auto", description="pseudo-time iteration or time marching to the steady state; auto: time for M >= 1")
+    time_step: float = Field(0.5, gt=0.0, le=5.0, description="method time: physical step in c_r/U")
+    inner: int = Field(12, ge=1, le=100, description="method time: internal iterations per step")
 
 
 class Motion(_Model):

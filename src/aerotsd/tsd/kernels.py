@@ -59,7 +59,7 @@ def time_derivatives(phi_p, h1, h2, h3, ct, ctt, dt, phit_p, phitt_p):
 
 @nb.njit(**_JIT)
 def x_fluxes(phi_p, phit_p, xi_p, y_p, J_x, xiy_x, E, F, G, H, B, mach, kind0, kind1, ct0_dt,
-             Fx, Px, Mx, sx0, sx1):
+             cart, Fx, Px, Mx, Wx, sx0, sx1):
     """Engquist-Osher xi-fluxes (with the -B phi_t part) and their Jacobian coefficients.
 
     Numerical flux at face f (notes §4.2, coefficients of face f throughout, so a uniform
@@ -68,7 +68,10 @@ def x_fluxes(phi_p, phit_p, xi_p, y_p, J_x, xiy_x, E, F, G, H, B, mach, kind0, k
     Upstream of face 0: the free stream (u = 0) for supersonic inflow; otherwise u_0 itself.
     J_x[ni+1, nj]: J at the xi faces. Out: Fx[ni+1, nj, nk]; Px[f] = max(a_f(u_f), 0)/h_f (0 on boundary faces);
     Mx[f] = min(a_{f+1}(u_f), 0)/h_f, the carried part of face f+1 (Mx[ni] = 0);
+    Wx[f] weight of the upstream node in the face phi_t (1 upwind, 0.5 central);
     sx0, sx1[nj, nk] derivative of the boundary-face flux by its interior node.
+    ``cart`` (supersonic free streams): the split and the phi_t switch follow the Cartesian part
+    E J u + F J^2 u^2 alone (CAP-TSD's E + 2 F phi_x < 0); the sweep terms stay central.
     """
     ni = phi_p.shape[0] - 2
     nj = phi_p.shape[1] - 2
@@ -83,6 +86,8 @@ def x_fluxes(phi_p, phit_p, xi_p, y_p, J_x, xiy_x, E, F, G, H, B, mach, kind0, k
             J = J_x[f, j]
             xy = xiy_x[f, j]
             c2 = F * J * J + (G + H) * xy * xy
+            # the part that is split: the whole flux (default) or its Cartesian part (cart)
+            c2s = F * J * J if cart else c2
             for k in range(nk):
                 u = (phi_p[f + 1, j + 1, k + 1] - phi_p[f, j + 1, k + 1]) / h
                 peL = (phi_p[f, j + 2, k + 1] - phi_p[f, j, k + 1]) * rdy
@@ -96,16 +101,20 @@ def x_fluxes(phi_p, phit_p, xi_p, y_p, J_x, xiy_x, E, F, G, H, B, mach, kind0, k
                     up = 0.0 if (kind0 == FARFIELD and not sub) else u
                 else:
                     up = uprev[k]
+                c1s = E * J if cart else c1
                 gm = 0.0
                 gmc = 0.0
-                if c2 < 0.0:
-                    us = -c1 / (2.0 * c2)
+                if c2s < 0.0:
+                    us = -c1s / (2.0 * c2s)
                     if u > us:
-                        gm = c2 * (u - us) * (u - us)
+                        gm = c2s * (u - us) * (u - us)
                     if up > us:
-                        gmc = c2 * (up - us) * (up - us)
-                ac = c1 + 2.0 * c2 * up
-                w = 1.0 if a < 0.0 else 0.5
+                        gmc = c2s * (up - us) * (up - us)
+                as_ = c1s + 2.0 * c2s * u          # slope of the split part at u_f
+                ac = c1s + 2.0 * c2s * up          # ... at the upstream state
+                asub = a - min(as_, 0.0)           # slope of the face's own (non-carried) part
+                w = 1.0 if as_ < 0.0 else 0.5
+                Wx[f, j, k] = w
                 flux = g - gm + gmc - B * (w * phit_p[f, j + 1, k + 1] + (1.0 - w) * phit_p[f + 1, j + 1, k + 1])
                 if f >= 1:
                     Mx[f - 1, j, k] = min(ac, 0.0) / hprev
@@ -117,7 +126,7 @@ def x_fluxes(phi_p, phit_p, xi_p, y_p, J_x, xiy_x, E, F, G, H, B, mach, kind0, k
                         sx0[j, k] = mach * (1.0 - mach) * ct0_dt
                     else:
                         gg = _ghost_gain(ANTISYMMETRY if kind0 == FARFIELD else kind0)
-                        slope = max(a, 0.0) if kind0 == FARFIELD else a
+                        slope = max(asub, 0.0) if kind0 == FARFIELD else a
                         sx0[j, k] = slope * (1.0 - gg) / h - B * ct0_dt * (w * gg + 1.0 - w)
                 elif f == ni:
                     Px[f, j, k] = 0.0
@@ -128,9 +137,9 @@ def x_fluxes(phi_p, phit_p, xi_p, y_p, J_x, xiy_x, E, F, G, H, B, mach, kind0, k
                         sx1[j, k] = -mach * (1.0 + mach) * ct0_dt
                     else:
                         gg = _ghost_gain(kind1)
-                        sx1[j, k] = max(a, 0.0) * (gg - 1.0) / h - B * ct0_dt * (w + (1.0 - w) * gg)
+                        sx1[j, k] = max(asub, 0.0) * (gg - 1.0) / h - B * ct0_dt * (w + (1.0 - w) * gg)
                 else:
-                    Px[f, j, k] = max(a, 0.0) / h
+                    Px[f, j, k] = max(asub, 0.0) / h
                 Fx[f, j, k] = flux
                 uprev[k] = u
             hprev = h
@@ -236,7 +245,7 @@ def residual(phi_p, phit_p, phitt_p, Fx, Fy, xi_p, z_p, dxi, dy, dz, J_n, A, mac
 
 
 @nb.njit(**_JIT)
-def xi_sweep(rhs, Px, Mx, sx0, sx1, dxi, J_n, sfac, Bt):
+def xi_sweep(rhs, Px, Mx, Wx, sx0, sx1, dxi, J_n, sfac, Bt):
     """Solve L_xi x = rhs along every xi line, in place (rhs[ni, nj, nk] -> x; rhs already s R).
 
     L_xi = I - s (d/dxi)(EO Jacobian - B phi_t part), s = J sfac; bands i-2 .. i+1 (notes §4.2):
@@ -254,7 +263,7 @@ def xi_sweep(rhs, Px, Mx, sx0, sx1, dxi, J_n, sfac, Bt):
                 # right face i+1, left face i
                 if i < ni - 1:
                     Pr = Px[i + 1, j, k]
-                    wr = 1.0 if Pr == 0.0 else 0.5   # supersonic face: phi_t upwinded
+                    wr = Wx[i + 1, j, k]   # supersonic face: phi_t upwinded
                     cu = -sd * (Pr - Bt * (1.0 - wr))
                     dd = -Pr + Mx[i, j, k] - Bt * wr
                 else:
@@ -262,7 +271,7 @@ def xi_sweep(rhs, Px, Mx, sx0, sx1, dxi, J_n, sfac, Bt):
                     dd = sx1[j, k]
                 if i > 0:
                     Pl = Px[i, j, k]
-                    wl = 1.0 if Pl == 0.0 else 0.5
+                    wl = Wx[i, j, k]
                     dd -= Pl - Bt * (1.0 - wl)
                     b1 = -sd * (-(Mx[i, j, k] if i < ni - 1 else 0.0) + Pl - Mx[i - 1, j, k] + Bt * wl)
                     b2 = -sd * Mx[i - 1, j, k]

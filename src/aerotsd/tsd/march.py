@@ -1,7 +1,13 @@
 """Time marching of one block: steady solutions and prescribed (forced) motions.
 
-Steady: the AF step with the residual's time terms off and a pseudo time step cycled
-geometrically between s_min and s_max (s = J dt^2 / A), the classical ADI parameter sequence.
+Steady, method "pseudo": the AF step with the residual's time terms off and a pseudo time step
+cycled geometrically between s_min and s_max (s = J dt^2 / A), the classical ADI parameter sequence.
+Steady, method "time": time-accurate marching (BDF1, dual-time internal iterations) of the body at
+rest until the steady residual has dropped by ``tol``. Needed at supersonic free streams on a
+swept sheared grid: there the constant-xi lines are time-like (tan^2 Lambda > M^2 - 1, notes §4.3),
+the steady operator is indefinite and the pseudo-time iteration, which keeps only the implicit
+side of the phi_tt / phi_xt terms, diverges; the time-dependent problem is well posed and its
+transients convect out. "auto": "time" for M >= 1, else "pseudo".
 Unsteady: time-accurate AF with internal Newton iterations until the residual drops by
 ``inner_tol`` (or ``max_inner`` iterations), first- or second-order backward time differencing.
 """
@@ -27,6 +33,17 @@ class SteadyControls:
     s_max: float | None = None     # default: 1000 M^2 within [10, 400] (larger diverges at low Mach)
     cycle: int = 8
     growth_limit: float = 1e6      # residual growth over the initial one that counts as divergence
+    method: str = "auto"           # "pseudo", "time" or "auto" (time for M >= 1)
+    time_step: float = 0.5         # method "time": physical step in c_r/U
+    inner: int = 12                # method "time": internal iterations per step (two dual-time cycles)
+    check: int = 5                 # method "time": steady residual evaluated every `check` steps
+
+    def resolved_method(self, mach: float) -> str:
+        if self.method not in ("auto", "pseudo", "time"):
+            raise ValueError(f"steady.method: must be 'auto', 'pseudo' or 'time', got {self.method!r}")
+        if self.method == "auto":
+            return "time" if mach >= 1.0 else "pseudo"
+        return self.method
 
 
 @dataclass
@@ -52,9 +69,15 @@ def solve_steady(solver: BlockSolver, bc: SurfaceCondition, controls: SteadyCont
     c = controls or SteadyControls()
     h = history if history is not None else SteadyHistory()
     solver.set_surface_bc(*bc.evaluate())
-    dts = steady_dt_cycle(solver, c)
     sch = TIME_SCHEMES[1]
     t0 = _time.perf_counter()
+    if c.resolved_method(solver.c.mach) == "time":
+        try:
+            _time_march_loop(solver, c, h, sch, log)
+        finally:
+            h.wall_time = _time.perf_counter() - t0
+        return h
+    dts = steady_dt_cycle(solver, c)
     solver.steady_upstream = True
     try:
         _steady_loop(solver, c, h, dts, sch, log)
@@ -62,6 +85,42 @@ def solve_steady(solver: BlockSolver, bc: SurfaceCondition, controls: SteadyCont
         solver.steady_upstream = False
     h.wall_time = _time.perf_counter() - t0
     return h
+
+
+def steady_residual(solver: BlockSolver) -> float:
+    """RMS of the steady residual (time terms off) of the current state; the state is unchanged."""
+    gam = solver.gam.copy()
+    R = solver.compute_residual(1.0, TIME_SCHEMES[1], steady=True)
+    rms = float(np.sqrt(np.mean(R * R)))
+    solver.gam[...] = gam
+    return rms
+
+
+def _time_march_loop(solver, c, h, sch, log):
+    """Method "time": BDF1 steps of ``c.time_step`` at rest; h.rms holds the steady residual of
+    every ``c.check``-th step, h.iterations counts internal iterations."""
+    solver.reset_history()
+    r_first = steady_residual(solver)
+    n_steps = max(c.max_iter // c.inner, 1)
+    for n in range(n_steps):
+        solver.begin_step()
+        for m in range(c.inner):
+            info = solver.iterate(c.time_step, sch, tau=pseudo_tau(solver, m, 6, 10.0))
+        h.iterations += c.inner
+        if (n + 1) % c.check and n != n_steps - 1:
+            continue
+        rms = steady_residual(solver)
+        h.rms.append(rms)
+        h.max.append(info.max)
+        if r_first > 0 and rms > c.growth_limit * r_first or not np.isfinite(rms):
+            raise SolverDivergence(solver.name, n, c.inner, info.argmax, rms,
+                                   "lower steady.time_step")
+        if log and (n + 1) % (10 * c.check) == 0:
+            log(f"  step {n + 1:5d}  steady rms {rms:.3e}  (iterations {h.iterations})")
+        if rms < c.tol * r_first:
+            h.converged = True
+            break
+    solver.reset_history()
 
 
 def _steady_loop(solver, c, h, dts, sch, log):

@@ -120,7 +120,7 @@ def reference_wake(solver, dt, scheme, steady):
 def _x_faces(solver, p, phit, ct0_dt):
     """xi-face EO fluxes Fx[ni+1, nj, nk] and their derivatives.
 
-    Returns Fx, Pf, Mf (= max(a,0)/h, min(a,0)/h, zero on boundary faces), w (weight of the
+    Returns Fx, Pf, Mf (slopes of the own and the carried part over h, zero on boundary faces), w (weight of the
     upstream node in the phi_t face value), sx0, sx1 [nj, nk] (boundary-face flux by its node).
     """
     g, c = solver.grid, solver.c
@@ -138,17 +138,24 @@ def _x_faces(solver, p, phit, ct0_dt):
     F1 = c.E * px + c.F * px**2 + c.G * py**2 + (xy / J) * py * (1.0 + c.H * px)
     a = c.E * J + 2.0 * c.F * J * px + 2.0 * c.G * xy * py + (xy / J) * (xy * (1.0 + c.H * px) + c.H * J * py)
     c2 = c.F * J**2 + (c.G + c.H) * xy**2                              # F1^ = ... + c2 u^2
-    sup = a < 0.0
+    if solver.cartesian_switch:
+        # supersonic free stream: split only the Cartesian part E phi_x + F phi_x^2 (CAP-TSD)
+        c2 = c.F * J**2 * np.ones_like(a)
+        a_split = c.E * J + 2.0 * c.F * J * px
+    else:
+        a_split = a
+    sup = a_split < 0.0
     c2s = np.where(c2 < 0.0, c2, -1.0)
-    # EO supersonic part g_-(u) = F1^(u) - F1^(u*) = c2 (u - u*)^2 = a^2/(4 c2) past the vertex
-    gm = np.where(sup & (c2 < 0.0), a**2 / (4.0 * c2s), 0.0)
+    # EO supersonic part g_-(u) = g(u) - g(u*) = c2 (u - u*)^2 = a^2/(4 c2) past the vertex
+    gm = np.where(sup & (c2 < 0.0), a_split**2 / (4.0 * c2s), 0.0)
+    a_own = a - np.minimum(a_split, 0.0)                               # slope of F1^ - g_-
     w = np.where(sup, 1.0, 0.5)                                        # upwind / central phi_t
     phit_face = w * phit[:-1, 1:-1, 1:-1] + (1.0 - w) * phit[1:, 1:-1, 1:-1]
     # the carried part uses face f's own coefficients at the upstream state u_{f-1};
     # upstream of face 0: the free stream (0) for supersonic inflow, else u_0 (central flux)
     u0 = np.zeros_like(u[:1]) if (kinds[0] == FARFIELD and not sub) else u[:1]
     u_up = np.concatenate((u0, u[:-1]))
-    a_up = a + 2.0 * c2 * (u_up - u)                                    # a_f at u_{f-1}
+    a_up = a_split + 2.0 * c2 * (u_up - u)                              # split slope at u_{f-1}
     gm_in = np.where((a_up < 0.0) & (c2 < 0.0), a_up**2 / (4.0 * c2s), 0.0)
     Fx = F1 - gm + gm_in - c.B * phit_face
     # boundary faces (notes §5.3 as fluxes: E phi_x - B phi_t with phi_x from the condition)
@@ -157,15 +164,15 @@ def _x_faces(solver, p, phit, ct0_dt):
         sx0 = np.full(Fx.shape[1:], mach * (1.0 - mach) * ct0_dt)
     else:                                # ghost-based (supersonic inflow: phi = 0 antimirror)
         gg = GAIN[ANTISYMMETRY if kinds[0] == FARFIELD else kinds[0]]
-        slope = np.maximum(a[0], 0.0) if kinds[0] == FARFIELD else a[0]
+        slope = np.maximum(a_own[0], 0.0) if kinds[0] == FARFIELD else a[0]
         sx0 = slope * (1.0 - gg) / h[0] - c.B * ct0_dt * (w[0] * gg + 1.0 - w[0])
     if kinds[1] == FARFIELD and sub:     # M phi_t + (1+M) phi_x = 0
         Fx[ni] = -mach * (1.0 + mach) * phit[ni, 1:-1, 1:-1]
         sx1 = np.full(Fx.shape[1:], -mach * (1.0 + mach) * ct0_dt)
     else:
         gg = GAIN[kinds[1]]
-        sx1 = np.maximum(a[ni], 0.0) * (gg - 1.0) / h[ni] - c.B * ct0_dt * (w[ni] + (1.0 - w[ni]) * gg)
-    Pf = np.maximum(a, 0.0) / h
+        sx1 = np.maximum(a_own[ni], 0.0) * (gg - 1.0) / h[ni] - c.B * ct0_dt * (w[ni] + (1.0 - w[ni]) * gg)
+    Pf = np.maximum(a_own, 0.0) / h
     Pf[[0, ni]] = 0.0
     # Mf[f] = carried coefficient of face f+1, min(a_{f+1}(u_f), 0)/h_f; Mf[ni] = 0
     Mf = np.zeros_like(a)

@@ -66,6 +66,9 @@ class BlockSolver:
         # condition): with only derivative conditions phi + const would also solve, and a thickness
         # source would have no steady balance
         self.steady_upstream = False
+        # supersonic free stream: the EO split and the phi_t switch on the Cartesian flux part
+        # (kernels.x_fluxes `cart`); subsonic: on the whole sheared flux (notes §4.3)
+        self.cartesian_switch = bool(coeffs.mach >= 1.0)
         ni, nj, nk = grid.shape
         self.shape = (ni, nj, nk)
         pshape = (ni + 2, nj + 2, nk + 2)
@@ -76,6 +79,7 @@ class BlockSolver:
         self.Fx = np.zeros((ni + 1, nj, nk))
         self.Px = np.zeros((ni + 1, nj, nk))
         self.Mx = np.zeros((ni + 1, nj, nk))
+        self.Wx = np.zeros((ni + 1, nj, nk))
         self.sx0 = np.zeros((nj, nk))
         self.sx1 = np.zeros((nj, nk))
         self.Fy = np.zeros((ni, nj + 1, nk))
@@ -191,7 +195,8 @@ class BlockSolver:
         ct0_dt = scheme.ct[0] / dt
         kd = self.kind_effective
         K.x_fluxes(self.phi_p, self.phit_p, g.xi_p, g.y_p, g.J_x, g.xiy_x, c.E, c.F, c.G, c.H, c.B,
-                   c.mach, kd[0], kd[1], ct0_dt, self.Fx, self.Px, self.Mx, self.sx0, self.sx1)
+                   c.mach, kd[0], kd[1], ct0_dt, self.cartesian_switch, self.Fx, self.Px, self.Mx, self.Wx,
+                   self.sx0, self.sx1)
         K.y_fluxes(self.phi_p, self.phit_p, g.xi_p, g.y_p, g.J_y, g.xiy_y, c.H, c.mach, kd[2], kd[3],
                    ct0_dt, self.Fy, self.Qy, self.sy0, self.sy1)
         K.residual(self.phi_p, self.phit_p, self.phitt_p, self.Fx, self.Fy, g.xi_p, g.z_p, g.dxi, g.dy,
@@ -214,7 +219,7 @@ class BlockSolver:
         # zeta first: with the wing/wake cut's abrupt change of z-coupling at the trailing edge,
         # the order xi-eta-zeta leaves a factorisation error that grows an odd-even TE mode.
         K.zeta_sweep(w, g.z_p, g.dz, g.J_n, sfac, g.kc, g.surf, self.gkap, c.mach, self.kind[4], self.kind[5], ct0_dt)
-        K.xi_sweep(w, self.Px, self.Mx, self.sx0, self.sx1, g.dxi, g.J_n, sfac, Bt)
+        K.xi_sweep(w, self.Px, self.Mx, self.Wx, self.sx0, self.sx1, g.dxi, g.J_n, sfac, Bt)
         K.eta_sweep(w, self.Qy, self.sy0, self.sy1, g.dy, g.J_n, sfac)
         return w
 
