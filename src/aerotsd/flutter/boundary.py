@@ -86,8 +86,11 @@ def suffix_of(source: str) -> str:
     return Path(source).suffix.lower() if source not in ("cupydo", "agard_plate") else ""
 
 
-def _settings(f) -> ResponseSettings:
-    return ResponseSettings(steps_per_period=f.steps_per_period, periods=f.periods, max_inner=f.max_inner,
+def _settings(f, mach: float) -> ResponseSettings:
+    steps = f.steps_per_period
+    if mach >= 1.0 and f.steps_per_period_supersonic is not None:
+        steps = f.steps_per_period_supersonic
+    return ResponseSettings(steps_per_period=steps, periods=f.periods, max_inner=f.max_inner,
                             inner_tol=f.inner_tol, q_tol=f.q_tol, time_order=f.time_order, integrator=f.integrator,
                             perturbation=f.perturbation, excite_mode=f.excite_mode, skip_fraction=f.skip_fraction,
                             pseudo_levels=f.pseudo_levels, s_top=f.s_top)
@@ -109,7 +112,7 @@ def solve_point(case, base_dir, point, model, *, threads: int | None = None, ver
     s = case.structure
     try:
         prob = FlutterProblem.from_case(case.steady_case(point.mach), model, base_dir=base_dir, density=point.density,
-                                        mass_ratio=point.mass_ratio, settings=_settings(f), x0=s.x0)
+                                        mass_ratio=point.mass_ratio, settings=_settings(f, point.mach), x0=s.x0)
         levels = prob.pseudo_levels
         if log and levels and f.max_inner < levels:
             log(f"M {point.mach:.3f}: warning: max_inner = {f.max_inner} is less than one cycle of the "

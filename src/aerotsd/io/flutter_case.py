@@ -100,6 +100,9 @@ class FlutterSpec(_Model):
     velocity_guess_factor: float = Field(1.0, gt=0.1, le=10.0,
                                          description="with points: experiment, guess = factor * measured speed")
     steps_per_period: int = Field(12, ge=4, le=1000, description="time steps per period of the highest mode")
+    steps_per_period_supersonic: int | None = Field(
+        None, ge=4, le=1000, description="the same for M >= 1 (default: steps_per_period); the upwinded "
+                                         "supersonic time terms are first order and need finer steps")
     periods: float = Field(3.0, gt=0.5, le=100.0, description="record length, periods of the lowest mode")
     max_inner: int = Field(12, ge=1, le=100)
     inner_tol: float = Field(1e-3, gt=0.0, lt=1.0)

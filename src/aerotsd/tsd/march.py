@@ -53,6 +53,7 @@ class SteadyHistory:
     converged: bool = False
     iterations: int = 0
     wall_time: float = 0.0
+    time_step: float | None = None   # method "time": the final step (halved while inner iterations stall)
 
 
 def steady_dt_cycle(solver: BlockSolver, c: SteadyControls) -> np.ndarray:
@@ -102,11 +103,23 @@ def _time_march_loop(solver, c, h, sch, log):
     solver.reset_history()
     r_first = steady_residual(solver)
     n_steps = max(c.max_iter // c.inner, 1)
+    dt, slow = c.time_step, 0
     for n in range(n_steps):
         solver.begin_step()
         for m in range(c.inner):
-            info = solver.iterate(c.time_step, sch, tau=pseudo_tau(solver, m, 6, 10.0))
+            info = solver.iterate(dt, sch, tau=pseudo_tau(solver, m, 6, 10.0))
+            if m == 0:
+                r_in = info.rms
         h.iterations += c.inner
+        # internal iterations that stall (drop < 0.3 per step, twice running) mean a step too
+        # large for the factorisation on this grid: halve it (the steady state does not depend on it)
+        slow = slow + 1 if info.rms > 0.3 * r_in else 0
+        if slow >= 2 and dt > c.time_step / 64:
+            dt, slow = 0.5 * dt, 0
+            solver.reset_history()
+            if log:
+                log(f"  step {n + 1:5d}  internal iterations stall: time step halved to {dt:.4g}")
+        h.time_step = dt
         if (n + 1) % c.check and n != n_steps - 1:
             continue
         rms = steady_residual(solver)
