@@ -2,7 +2,7 @@
 # The experimental points (Yates 1987, data/agard445/flutter_experiment.csv) at their density and
 # mass ratio; the speed bracket starts at the measured speed and is expanded / refined on the
 # computed damping only. See README.md in this folder for what to expect.
-name: agard445_flutter_yates_frequencies
+name: agard445_flutter
 geometry:
   planform: agard445
   section: NACA 65A004
@@ -19,9 +19,10 @@ structure:
   structural_g: 0.0
 flutter:
   points: experiment
-  mach: [0.499, 0.678, 0.901, 0.954, 0.960]
-  steps_per_period: 12   # of the highest mode kept (97.67 Hz): dt = 0.35 c_r/U at 309 m/s, 369 steps
-  periods: 3.0           # of the lowest mode (9.54 Hz): about 4 periods of the flutter mode
+  mach: [0.499, 0.678, 0.901, 0.954, 0.960, 1.072, 1.141]
+  steps_per_period: 12   # of the highest mode kept (91.54 Hz): dt = 0.50 c_r/U at 309 m/s, 344 steps
+  steps_per_period_supersonic: 24   # M >= 1: first-order upwinded time terms (README)
+  periods: 3.0           # of the lowest mode (9.60 Hz): about 4 periods of the flutter mode
   max_inner: 12          # two cycles of the coupling's 6 dual-time pseudo steps
   growth: 1.1
   damping_tol: 1.0e-3
