@@ -1,10 +1,12 @@
 """AGARD 445.6 flutter boundary against the experiment (Yates 1987), zero structural damping.
 
 Acceptance (issue): flutter speed index within 5 % and frequency ratio within 10 % of the
-experiment at M = 0.499, 0.678, 0.901, 0.954 and 0.960. The whole boundary of
-``examples/agard445/flutter.yaml`` (CUPyDO modes, its default grid and time step) is computed
-once; each Mach number is a separate test. Slow: about 5 responses of 20-60 s per Mach number
-on one core (``AEROTSD_FLUTTER_WORKERS`` Mach points in parallel, default 1).
+experiment at M = 0.499, 0.678, 0.901, 0.954 and 0.960. The boundary of
+``examples/agard445/flutter.yaml`` (CUPyDO mode shapes and generalised masses with Yates' FE
+frequencies, as the seed used them; its default grid and time step) is computed once; each Mach
+number is a separate test. Slow: about 5 responses of about 30 s per Mach number on one core
+(``AEROTSD_FLUTTER_WORKERS`` Mach points in parallel, default 1). Known misses (README): the
+frequency ratio at M = 0.678 (+11 %) and the index at M = 0.954 (+6 %).
 """
 
 import math

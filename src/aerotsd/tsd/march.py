@@ -111,10 +111,11 @@ def _time_march_loop(solver, c, h, sch, log):
             if m == 0:
                 r_in = info.rms
         h.iterations += c.inner
-        # internal iterations that stall (drop < 0.3 per step, twice running) mean a step too
-        # large for the factorisation on this grid: halve it (the steady state does not depend on it)
-        slow = slow + 1 if info.rms > 0.3 * r_in else 0
-        if slow >= 2 and dt > c.time_step / 64:
+        # internal iterations that stall (residual drop less than 2 per step, three steps running)
+        # mean a step too large for the factorisation on this grid: halve it (the steady state
+        # does not depend on it)
+        slow = slow + 1 if info.rms > 0.5 * r_in else 0
+        if slow >= 3 and dt > c.time_step / 64:
             dt, slow = 0.5 * dt, 0
             solver.reset_history()
             if log:
