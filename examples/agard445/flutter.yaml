@@ -7,9 +7,9 @@ geometry:
   planform: agard445
   section: NACA 65A004
 grid:
-  n_chord: 24
-  n_span: 12
-  dz0: 0.0208333     # 0.5 / n_chord root chords
+  n_chord: 36
+  n_span: 18
+  dz0: 0.0138889     # 0.5 / n_chord root chords (grid study: README.md)
 steady:
   max_iter: 3000
   tol: 1.0e-5

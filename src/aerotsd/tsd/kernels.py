@@ -16,7 +16,10 @@ Transformed conservation law (notes §2.2), per unit computational volume::
     F2^ = phi_y (1 + H phi_x) / J,   phi_y = xi_y phi_xi + phi_eta,  phi_x = J phi_xi
 
 F1^ is a concave quadratic in u (c2 < 0); its Engquist-Osher split (notes §4.2-4.3) is
-applied to the whole sheared flux, so the type switch sees the sweep terms.
+applied to the whole sheared flux, so the type switch sees the sweep terms. At supersonic free
+streams (``cart``) only the Cartesian part E J u + F J^2 u^2 is split and the sweep terms stay
+central: there the constant-xi lines of a swept grid are time-like (tan^2 Lambda > M^2 - 1), the
+whole-flux switch calls the flow subsonic and the time march stalls or diverges.
 """
 
 from __future__ import annotations
