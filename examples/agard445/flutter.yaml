@@ -11,7 +11,7 @@ grid:
   n_span: 18
   dz0: 0.0138889     # 0.5 / n_chord root chords (grid study: README.md)
 steady:
-  max_iter: 3000
+  max_iter: 6000
   tol: 1.0e-5
 structure:
   source: cupydo     # CUPyDO shapes and generalised masses ...

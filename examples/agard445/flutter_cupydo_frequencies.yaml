@@ -11,7 +11,7 @@ grid:
   n_span: 12
   dz0: 0.0208333     # 0.5 / n_chord root chords
 steady:
-  max_iter: 3000
+  max_iter: 6000
   tol: 1.0e-5
 structure:
   source: cupydo     # the public CUPyDO 4-mode set: 9.54, 40.35, 50.22, 97.67 Hz

@@ -99,36 +99,63 @@ def steady_residual(solver: BlockSolver) -> float:
 
 def _time_march_loop(solver, c, h, sch, log):
     """Method "time": BDF1 steps of ``c.time_step`` at rest; h.rms holds the steady residual of
-    every ``c.check``-th step, h.iterations counts internal iterations."""
+    every ``c.check``-th step, h.iterations counts internal iterations.
+
+    The step is halved (the steady state does not depend on it) when the internal iterations
+    stall (residual drop less than 3 per step, two steps running: a step too large for the
+    factorisation on this grid), and when the march diverges (NaN, or a steady residual 1000 times
+    the initial one): then from the best state so far.
+    """
     solver.reset_history()
     r_first = steady_residual(solver)
     n_steps = max(c.max_iter // c.inner, 1)
     dt, slow = c.time_step, 0
+    best = [r_first, solver.phi_p.copy(), solver.gam.copy()]
+
+    def halve(n, why):
+        nonlocal dt, slow
+        if dt <= c.time_step / 64:
+            return False
+        dt, slow = 0.5 * dt, 0
+        solver.reset_history()
+        if log:
+            log(f"  step {n + 1:5d}  {why}: time step halved to {dt:.4g}")
+        return True
+
+    def restore():
+        solver.phi_p[...] = best[1]
+        solver.gam[...] = best[2]
+
     for n in range(n_steps):
         solver.begin_step()
-        for m in range(c.inner):
-            info = solver.iterate(dt, sch, tau=pseudo_tau(solver, m, 6, 10.0))
-            if m == 0:
-                r_in = info.rms
-        h.iterations += c.inner
-        # internal iterations that stall (residual drop less than 2 per step, three steps running)
-        # mean a step too large for the factorisation on this grid: halve it (the steady state
-        # does not depend on it)
-        slow = slow + 1 if info.rms > 0.5 * r_in else 0
-        if slow >= 3 and dt > c.time_step / 64:
-            dt, slow = 0.5 * dt, 0
-            solver.reset_history()
-            if log:
-                log(f"  step {n + 1:5d}  internal iterations stall: time step halved to {dt:.4g}")
+        try:
+            for m in range(c.inner):
+                info = solver.iterate(dt, sch, tau=pseudo_tau(solver, m, 6, 10.0))
+                if m == 0:
+                    r_in = info.rms
+        except SolverDivergence:
+            restore()
+            if not halve(n, "diverged"):
+                raise
+            continue
+        finally:
+            h.iterations += c.inner
+        slow = slow + 1 if info.rms > 0.3 * r_in else 0
+        if slow >= 2:
+            halve(n, "internal iterations stall")
         h.time_step = dt
         if (n + 1) % c.check and n != n_steps - 1:
             continue
         rms = steady_residual(solver)
         h.rms.append(rms)
         h.max.append(info.max)
-        if r_first > 0 and rms > c.growth_limit * r_first or not np.isfinite(rms):
-            raise SolverDivergence(solver.name, n, c.inner, info.argmax, rms,
-                                   "lower steady.time_step")
+        if not np.isfinite(rms) or rms > 1e3 * r_first:
+            restore()
+            if not halve(n, "steady residual grows"):
+                raise SolverDivergence(solver.name, n, c.inner, info.argmax, rms, "lower steady.time_step")
+            continue
+        if rms < best[0]:
+            best = [rms, solver.phi_p.copy(), solver.gam.copy()]
         if log and (n + 1) % (10 * c.check) == 0:
             log(f"  step {n + 1:5d}  steady rms {rms:.3e}  (iterations {h.iterations})")
         if rms < c.tol * r_first:
