@@ -138,6 +138,30 @@ def test_supersonic_flat_plate_matches_ackeret(mach):
     assert 0.7 < order < 1.5, order
 
 
+def test_supersonic_pitching_plate_lift_converges_in_grid():
+    """Quasi-2-D flat plate pitching about mid-chord at M = 1.2, k = 0.1 (semichord), 0.5 deg,
+    64 steps per cycle, 4 cycles, far field 10 chords, n_chord 20/40/80: the time-accurate
+    supersonic path (Cartesian switch, upwinded phi_t) is stable and its first-harmonic lift
+    converges. Observed |CL| 5.7167/5.7141/5.7110 per rad, phase -13.53/-13.09/-12.87 deg;
+    bounds: successive |CL| within 0.2 %, phases within 1 deg, phase differences shrinking. (The moment
+    about mid-chord, 0.227/0.180/0.159 per rad, converges only at first order: README.)"""
+    amp = np.radians(0.5)
+    out = []
+    for n in (20, 40, 80):
+        g = _grid(n, far=10.0)
+        solver, bc = _setup(g, 1.2, flat_plate(), 0.0, shapes=[pitch_shape(g, 0.5)])
+        assert solve_steady(solver, bc, SteadyControls(max_iter=3000, tol=1e-8)).converged
+        h = run_forced(solver, bc, SinusoidalMotion(omega=0.2, amplitude=np.array([amp]), mean=np.array([0.0])),
+                       steps_per_cycle=64, n_cycles=4, n_harmonic_cycles=1, max_inner=30, inner_tol=1e-6,
+                       x_ref=0.5)
+        out.append(h.harmonics["CL"])
+    mag = np.abs(out)
+    ph = np.degrees(np.angle(out))
+    assert np.all(np.abs(np.diff(mag)) / mag[1:] < 2e-3), mag
+    assert np.all(np.abs(np.diff(ph)) < 1.0), ph
+    assert abs(ph[2] - ph[1]) < abs(ph[1] - ph[0]), ph      # |CL| changes are 0.05 %, at the time-step level
+
+
 def test_flat_plate_far_field_error_is_first_order_in_distance():
     """n_chord = 20 with the far field at 10, 20, 40 chords: lift-slope error -3.44 %, -1.82 %,
     -0.96 %, i.e. error x D = -0.34, -0.36, -0.38 chords: first order in c/D (observed orders 0.92,

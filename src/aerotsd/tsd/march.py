@@ -108,6 +108,9 @@ def _time_march_loop(solver, c, h, sch, log):
     """
     solver.reset_history()
     r_first = steady_residual(solver)
+    if r_first == 0.0:           # already steady (e.g. a flat plate at zero incidence)
+        h.converged = True
+        return
     n_steps = max(c.max_iter // c.inner, 1)
     dt, slow = c.time_step, 0
     best = [r_first, solver.phi_p.copy(), solver.gam.copy()]
@@ -177,7 +180,7 @@ def _steady_loop(solver, c, h, dts, sch, log):
                                    "lower steady.s_max (the largest pseudo time step)")
         if log and it % 100 == 0:
             log(f"  iter {it:5d}  rms {info.rms:.3e}  max {info.max:.3e} at {info.argmax}")
-        if info.rms < c.tol * r_first:
+        if info.rms < c.tol * r_first or info.rms == 0.0:
             h.converged = True
             break
 
