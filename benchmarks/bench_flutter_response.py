@@ -12,7 +12,7 @@ from pathlib import Path
 import numba
 import yaml
 
-from aerotsd.flutter.boundary import _settings, load_structure
+from aerotsd.flutter.boundary import load_structure, response_settings
 from aerotsd.flutter.search import FlutterProblem
 from aerotsd.io.flutter_case import FlutterCase
 
@@ -25,7 +25,7 @@ def main(case_path: Path, mach: float) -> dict:
     model = load_structure(case.structure, case_path.parent)
     t0 = time.perf_counter()
     prob = FlutterProblem.from_case(case.steady_case(mach), model, base_dir=case_path.parent, density=point.density,
-                                    mass_ratio=point.mass_ratio, settings=_settings(case.flutter, mach),
+                                    mass_ratio=point.mass_ratio, settings=response_settings(case.flutter, mach),
                                     x0=case.structure.x0)
     t_steady = time.perf_counter() - t0
     t0 = time.perf_counter()

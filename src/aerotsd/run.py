@@ -134,8 +134,7 @@ def execute(res: RunResult, log=None) -> RunResult:
             # steady state at the mean position
             res.bc.base_up += np.radians(m.mean_deg) * res.bc.shapes[0].slope
             res.bc.base_lo += np.radians(m.mean_deg) * res.bc.shapes[0].slope
-        solve_steady(res.solver, res.bc, SteadyControls(max_iter=st.max_iter, tol=st.tol, s_max=st.s_max, method=st.method,
-                                                   time_step=st.time_step, inner=st.inner),
+        solve_steady(res.solver, res.bc, SteadyControls(**st.model_dump()),
                      history=res.steady, log=log)
         res.steady_loads = compute_loads(res.solver, None, None)
         if log:

@@ -132,7 +132,7 @@ def test_supersonic_flat_plate_matches_ackeret(mach):
     ecl = np.array(cla) / exact - 1.0
     ecm = np.array(cma) / (-exact / 4.0) - 1.0
     assert abs(ecl[2]) < 0.01 and abs(ecm[2]) < 0.02, (ecl, ecm)
-    assert np.all(np.abs(np.diff(np.abs(ecl))) > 0) and abs(ecl[0]) > abs(ecl[1]) > abs(ecl[2]), ecl
+    assert abs(ecl[0]) > abs(ecl[1]) > abs(ecl[2]), ecl
     assert abs(ecm[0]) > abs(ecm[1]) > abs(ecm[2]), ecm
     order = np.log2((cma[1] - cma[0]) / (cma[2] - cma[1]))
     assert 0.7 < order < 1.5, order

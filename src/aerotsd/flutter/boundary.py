@@ -30,7 +30,7 @@ import numpy as np
 
 from .search import DampingSample, FlutterPoint, FlutterProblem, ResponseSettings, find_flutter, load_experiment
 
-__all__ = ["CSV_COLUMNS", "load_structure", "solve_point", "run_flutter_case", "write_boundary_csv",
+__all__ = ["CSV_COLUMNS", "load_structure", "response_settings", "solve_point", "run_flutter_case", "write_boundary_csv",
            "write_flutter_h5", "read_boundary_csv"]
 
 #: the leading columns of flutter_boundary.csv, in this order
@@ -86,7 +86,8 @@ def suffix_of(source: str) -> str:
     return Path(source).suffix.lower() if source not in ("cupydo", "agard_plate") else ""
 
 
-def _settings(f, mach: float) -> ResponseSettings:
+def response_settings(f, mach: float) -> ResponseSettings:
+    """Response settings of the ``flutter`` section ``f`` at Mach number ``mach``."""
     steps = f.steps_per_period
     if mach >= 1.0 and f.steps_per_period_supersonic is not None:
         steps = f.steps_per_period_supersonic
@@ -112,7 +113,7 @@ def solve_point(case, base_dir, point, model, *, threads: int | None = None, ver
     s = case.structure
     try:
         prob = FlutterProblem.from_case(case.steady_case(point.mach), model, base_dir=base_dir, density=point.density,
-                                        mass_ratio=point.mass_ratio, settings=_settings(f, point.mach), x0=s.x0)
+                                        mass_ratio=point.mass_ratio, settings=response_settings(f, point.mach), x0=s.x0)
         levels = prob.pseudo_levels
         if log and levels and f.max_inner < levels:
             log(f"M {point.mach:.3f}: warning: max_inner = {f.max_inner} is less than one cycle of the "

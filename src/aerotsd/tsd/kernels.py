@@ -69,7 +69,8 @@ def x_fluxes(phi_p, phit_p, xi_p, y_p, J_x, xiy_x, E, F, G, H, B, mach, kind0, k
     stream is preserved where the metrics vary): F_f = g_f(u_f) - gm_f(u_f) + gm_f(u_{f-1}),
     gm_f(v) = c2_f (max(v, u*_f) - u*_f)^2 the supersonic part, u*_f = -c1_f / (2 c2_f).
     Upstream of face 0: the free stream (u = 0) for supersonic inflow; otherwise u_0 itself.
-    J_x[ni+1, nj]: J at the xi faces. Out: Fx[ni+1, nj, nk]; Px[f] = max(a_f(u_f), 0)/h_f (0 on boundary faces);
+    J_x[ni+1, nj]: J at the xi faces. Out: Fx[ni+1, nj, nk]; Px[f] = slope of the face's own (non-carried) part at u_f over h_f,
+    max(a_f(u_f), 0)/h_f for the whole-flux split (0 on boundary faces);
     Mx[f] = min(a_{f+1}(u_f), 0)/h_f, the carried part of face f+1 (Mx[ni] = 0);
     Wx[f] weight of the upstream node in the face phi_t (1 upwind, 0.5 central);
     sx0, sx1[nj, nk] derivative of the boundary-face flux by its interior node.

@@ -89,7 +89,8 @@ def solve_steady(solver: BlockSolver, bc: SurfaceCondition, controls: SteadyCont
 
 
 def steady_residual(solver: BlockSolver) -> float:
-    """RMS of the steady residual (time terms off) of the current state; the state is unchanged."""
+    """RMS of the steady residual (time terms off) of the current state; phi and the wake jump are
+    unchanged (scratch arrays are rewritten by the next iteration)."""
     gam = solver.gam.copy()
     R = solver.compute_residual(1.0, TIME_SCHEMES[1], steady=True)
     rms = float(np.sqrt(np.mean(R * R)))
