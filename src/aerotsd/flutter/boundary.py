@@ -53,7 +53,7 @@ def load_structure(spec, base_dir: Path | None = None):
         p = spec.plate
         with tempfile.TemporaryDirectory(prefix="aerotsd_plate_") as tmp:
             deck = write_agard445_deck(Path(tmp) / "agard445_plate.bdf", p.n_chord, p.n_span, n_modes=p.n_modes,
-                                       material=p.material)
+                                       material=p.material, mass=p.mass)
             model = compute_modes(deck, workdir=Path(tmp) / "run")
         modes = modes if modes is not None else list(range(min(4, model.n_modes)))
     else:

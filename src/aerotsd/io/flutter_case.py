@@ -35,6 +35,8 @@ class PlateSpec(_Model):
     n_span: int = Field(42, ge=2, le=500)
     n_modes: int = Field(6, ge=1, le=50, description="modes computed (EIGRL ND)")
     material: Literal["orthotropic", "isotropic"] = "orthotropic"
+    mass: Literal["measured", "nominal"] = Field(
+        "measured", description="measured: density scaled to the measured panel mass 1.8628 kg; nominal: 381.98 kg/m^3")
 
 
 class StructureSpec(_Model):

@@ -16,7 +16,10 @@ thickness over the element (right mass and membrane stiffness) and 12I/T^3 = mea
 with 12I/T^3 = 1 instead. Transverse shear is not modelled (thin plate, MID3 blank). The root chord
 (y = 0) is clamped: SPC1 123456.
 
-No property is tuned to the published frequencies: the numbers above are the nominal ones.
+Mass: the quoted density times the NACA 65A004 volume gives 1.7265 kg, 7.3 % below the measured
+panel mass of 1.8628 kg, the mass behind the experiment's flutter mass ratios. By default
+(``mass="measured"``) the density is scaled so that the deck weighs 1.8628 kg (412.14 kg/m^3 on
+the default mesh); ``mass="nominal"`` keeps 381.98 kg/m^3. The stiffness is never scaled.
 """
 
 from __future__ import annotations
@@ -35,7 +38,7 @@ from .errors import StructureError
 from .modal import ModalModel
 
 __all__ = [
-    "AgardPlanform", "ORTHOTROPIC", "ISOTROPIC_YATES", "YATES_FE_FREQUENCIES_HZ", "GVT_FREQUENCIES_HZ",
+    "AgardPlanform", "ORTHOTROPIC", "ISOTROPIC_YATES", "MEASURED_PANEL_MASS_KG", "YATES_FE_FREQUENCIES_HZ", "GVT_FREQUENCIES_HZ",
     "CUPYDO_GENERALIZED_MASSES", "CUPYDO_GENERALIZED_STIFFNESSES",
     "load_planform", "half_thickness_ratio", "write_agard445_deck", "cupydo_modes",
 ]
@@ -46,6 +49,8 @@ YATES_FE_FREQUENCIES_HZ = (9.5992, 38.1650, 48.3482, 91.5448)
 GVT_FREQUENCIES_HZ = (9.60, 38.10, 50.70, 98.50)
 #: Kolonay (1996) equivalent orthotropic plate (structure.md), SI
 ORTHOTROPIC = dict(E1=3.1511e9, E2=0.4162e9, G12=0.4392e9, NU12=0.31, RHO=381.98)
+#: measured mass of the wing panel, kg (Yates 1987, quoted in structure.md)
+MEASURED_PANEL_MASS_KG = 1.8628
 #: Yates' equivalent "isotropic" plate (structure.md), SI; G is independent of E, nu as quoted
 ISOTROPIC_YATES = dict(E=3.2455e9, G=0.4119e9, NU=0.31, RHO=381.98)
 #: modal matrices published with cupydo_agard_modes.csv (structure.md)
@@ -143,6 +148,15 @@ def _element_thickness(planform: AgardPlanform, xi_edges, eta_edges, mode: str, 
     return T, R
 
 
+def _element_areas(planform: AgardPlanform, xi_edges, eta_edges):
+    """(n_span, n_chord) areas of the straight-edged elements: the map (xi, eta) -> (x, y) is
+    bilinear with Jacobian c(eta) * semispan, so the integral is exact."""
+    c0, c1, s = planform.root_chord, planform.tip_chord, planform.semispan
+    ea, eb = np.asarray(eta_edges[:-1]), np.asarray(eta_edges[1:])
+    span_part = s * (c0 * (eb - ea) + (c1 - c0) * (eb**2 - ea**2) / 2)
+    return span_part[:, None] * np.diff(np.asarray(xi_edges))[None, :]
+
+
 def _f16(v) -> str:
     if isinstance(v, (int, np.integer)):
         return f"{int(v):<16d}"
@@ -162,7 +176,7 @@ def _large_card(name: str, fields: list) -> list[str]:
 def write_agard445_deck(path, n_chord: int = 30, n_span: int = 42, *, n_modes: int = 6,
                         material: str = "orthotropic", material_axis: str = "theta",
                         thickness: str = "mean", chord_spacing: str = "uniform",
-                        transverse_shear_modulus: float | None = None) -> Path:
+                        transverse_shear_modulus: float | None = None, mass: str = "measured") -> Path:
     """Write the AGARD 445.6 plate deck (MYSTRAN / NASTRAN SOL 103) to ``path``.
 
     Parameters
@@ -177,6 +191,9 @@ def write_agard445_deck(path, n_chord: int = 30, n_span: int = 42, *, n_modes: i
     transverse_shear_modulus : None (default: thin plate, no transverse shear) or G13 = G23 in Pa
         (MAT8 G1Z, G2Z; PSHELL MID3 = 1, TS/T = 5/6). The data give no transverse moduli: this is a
         sensitivity option only.
+    mass : "measured" (default: the density scaled so that the plate weighs the measured
+        1.8628 kg, the panel mass behind the flutter mass ratios) or "nominal" (rho = 381.98 kg/m^3
+        as quoted, 1.7265 kg: 7.3 % light).
 
     Grid ids are 1000 * (j + 1) + i + 1 (j spanwise station from the root, i chordwise from the
     leading edge); element ids likewise from the element's first corner. Returns ``path``.
@@ -186,7 +203,8 @@ def write_agard445_deck(path, n_chord: int = 30, n_span: int = 42, *, n_modes: i
     for name, val, allowed in (("material", material, ("orthotropic", "isotropic")),
                                ("material_axis", material_axis, ("theta", "mcid")),
                                ("thickness", thickness, ("mean", "center")),
-                               ("chord_spacing", chord_spacing, ("uniform", "cosine"))):
+                               ("chord_spacing", chord_spacing, ("uniform", "cosine")),
+                               ("mass", mass, ("measured", "nominal"))):
         if val not in allowed:
             raise StructureError(name, f"must be one of {allowed}; got {val!r}")
     pf = load_planform()
@@ -197,6 +215,8 @@ def write_agard445_deck(path, n_chord: int = 30, n_span: int = 42, *, n_modes: i
     eta = np.linspace(0.0, 1.0, n_span + 1)
     T, R = _element_thickness(pf, xi, eta, thickness)
     theta = pf.midchord_angle_from_x_deg
+    rho_nominal = (ORTHOTROPIC if material == "orthotropic" else ISOTROPIC_YATES)["RHO"]
+    rho = rho_nominal if mass == "nominal" else MEASURED_PANEL_MASS_KG / float(np.sum(T * _element_areas(pf, xi, eta)))
 
     def gid(i, j):
         return 1000 * (j + 1) + i + 1
@@ -204,7 +224,7 @@ def write_agard445_deck(path, n_chord: int = 30, n_span: int = 42, *, n_modes: i
     out = [
         "$ AGARD 445.6 weakened model 3, equivalent plate, normal modes (written by aerotsd.structure.agard445)",
         f"$ mesh {n_chord} x {n_span} CQUAD4 (chord x span), material {material}, axis {material_axis}, "
-        f"thickness {thickness}, chord spacing {chord_spacing}",
+        f"thickness {thickness}, chord spacing {chord_spacing}, mass {mass} (rho {rho:.3f} kg/m^3)",
         "$ SI units: m, kg, s, N. Root chord clamped. Sources: structure.md, planform.toml, naca65a004.csv",
         "SOL 103",
         "CEND",
@@ -219,10 +239,10 @@ def write_agard445_deck(path, n_chord: int = 30, n_span: int = 42, *, n_modes: i
     if material == "orthotropic":
         m = ORTHOTROPIC
         gz = None if transverse_shear_modulus is None else float(transverse_shear_modulus)
-        out += _large_card("MAT8", [1, m["E1"], m["E2"], m["NU12"], m["G12"], gz, gz, m["RHO"]])
+        out += _large_card("MAT8", [1, m["E1"], m["E2"], m["NU12"], m["G12"], gz, gz, rho])
     else:
         m = ISOTROPIC_YATES
-        out += _large_card("MAT1", [1, m["E"], m["G"], m["NU"], m["RHO"]])
+        out += _large_card("MAT1", [1, m["E"], m["G"], m["NU"], rho])
     if material_axis == "mcid":
         a = math.radians(theta)
         # CORD2R 1: origin A = 0, B = (0, 0, 1) on the z axis, C in the x-z plane along the mid-chord line
