@@ -257,3 +257,70 @@ def test_structure_frequencies_override_keeps_shapes_and_masses():
     assert np.array_equal(m.mode_shapes, base.mode_shapes)
     with pytest.raises(ValueError, match="structure.frequencies_hz"):
         load_structure(StructureSpec(source="cupydo", frequencies_hz=yates[:3]))
+
+
+class _DivergingProblem:
+    """Stands in for FlutterProblem: a two-mode response q(t) that stops with SolverDivergence
+    after ``stop`` steps (the flow blowing up), as a strongly unstable response does."""
+
+    def __init__(self, zeta, stop, blow_up=None):
+        from types import SimpleNamespace
+
+        from aerotsd.flutter.search import ResponseSettings
+
+        self.zeta, self.stop, self.mach, self.blow_up = zeta, stop, 0.678, blow_up
+        self.settings = ResponseSettings(steps_per_period=12, periods=3.0)
+        self.model = SimpleNamespace(frequencies_hz=np.array([9.6, 38.17]), n_modes=2)
+
+    def time_step(self, velocity):
+        dt_s = 1.0 / (12 * 38.17)
+        return 0.4, dt_s, int(math.ceil(3.0 * 12 * 38.17 / 9.6))
+
+    def response(self, velocity, log=None, history=None):
+        from aerotsd.tsd.solver import SolverDivergence
+
+        _, dt_s, n = self.time_step(velocity)
+        for k in range(min(self.stop, n)):
+            t = (k + 1) * dt_s
+            w1, w2 = 2 * math.pi * 19.9, 2 * math.pi * 26.0
+            a = math.exp(-self.zeta * w1 * t) * math.sin(w1 * math.sqrt(1 - self.zeta**2) * t)
+            b = 0.3 * math.exp(-0.2 * w2 * t) * math.sin(w2 * math.sqrt(1 - 0.04) * t)
+            if self.blow_up is not None and k >= self.blow_up:   # non-modal growth before the divergence
+                a *= math.exp(0.5 * (k - self.blow_up))
+            history.t.append(t)
+            history.q.append(np.array([a + b, 0.4 * a - b]))
+        if self.stop < n:
+            raise SolverDivergence("wing", self.stop, -1, (1, 2, 3), 1e45, "reduce the time step")
+        return history
+
+
+@pytest.mark.parametrize("zeta, stop, kept", [(-0.05, 100, True), (0.02, 100, False), (-0.05, 30, False)])
+def test_diverged_response_keeps_the_growth_it_shows(zeta, stop, kept):
+    # a response that grows until the flow diverges (step 100 of 143) is still an unstable sample:
+    # its record before the blow-up gives the growing 19.9 Hz mode, damping -0.05 to 1e-6
+    # (noise-free exponentials); a decaying record that diverges, or a divergence before one
+    # period of the lowest mode (30 < 48 steps), gives no damping and says why
+    from aerotsd.flutter.search import response_damping
+
+    smp = response_damping(_DivergingProblem(zeta, stop), 250.0)
+    assert len(smp.history.q) == stop                  # the steps before the divergence are kept
+    if kept:
+        assert smp.error is None and "flow diverged" in smp.note
+        assert smp.damping_ratio == pytest.approx(zeta, abs=1e-6)
+        assert smp.frequency_hz == pytest.approx(19.9, rel=1e-6)
+    else:
+        assert math.isnan(smp.damping_ratio) and "flow diverged" in smp.error
+
+
+def test_diverged_response_leaves_out_the_blow_up():
+    # a fast-growing response (damping -0.15) passes 10x its first-period maximum near step 100,
+    # then a non-modal blow-up (x e^0.5 per step from step 110) precedes the divergence at step 135:
+    # the record is cut at the 10x crossing, so the identified damping is the modal -0.15 (1e-6,
+    # noise-free); the record without the cut (90 % of the steps) gives a wrong pole
+    from aerotsd.flutter import search as S
+
+    smp = S.response_damping(_DivergingProblem(-0.15, 135, blow_up=110), 250.0)
+    assert smp.error is None and smp.damping_ratio == pytest.approx(-0.15, abs=1e-6)
+    q = np.array(smp.history.q)[:int(0.9 * 135)]
+    modes, _ = S.identify_coupled_modes(q, 1.0 / (12 * 38.17), order=6, skip_fraction=0.1)
+    assert abs(min(m.damping_ratio for m in modes) + 0.15) > 0.05

@@ -224,6 +224,7 @@ def _write_sample(g, s: DampingSample) -> None:
     g.attrs["n_steps"] = int(s.n_steps)
     g.attrs["log_decrement_damping"] = math.nan if s.log_decrement_damping is None else s.log_decrement_damping
     g.attrs["error"] = s.error or ""
+    g.attrs["note"] = s.note or ""
     g.attrs["modes"] = json.dumps([dict(frequency_hz=m.frequency_hz, damping_ratio=m.damping_ratio,
                                         amplitude=m.amplitude) for m in s.modes])
     if s.history is not None:

@@ -104,7 +104,9 @@ class DampingSample:
     modes: all aeroelastic modes kept (IdentifiedMode, amplitude = largest normalised residue over
     the generalised coordinates); history: the response; dt in c_r/U, dt_s in s;
     log_decrement_damping: cross-check on the coordinate the critical mode dominates (None if no
-    coordinate is dominated by it); error: set when the response failed (damping is then NaN).
+    coordinate is dominated by it); error: set when the response failed (damping is then NaN);
+    note: set when the damping comes from a record cut short (the flow diverged after the
+    response had grown: identified from the steps before, kept only if it shows growth).
     """
 
     velocity: float
@@ -118,6 +120,7 @@ class DampingSample:
     wall_time_s: float = 0.0
     log_decrement_damping: float | None = None
     error: str | None = None
+    note: str | None = None
 
 
 @dataclass
@@ -333,8 +336,9 @@ class FlutterProblem:
         n = int(math.ceil(s.periods * s.steps_per_period * float(f.max() / f.min())))
         return dt_s * velocity / self.c_ref, dt_s, n
 
-    def response(self, velocity: float, log=None) -> AeroelasticHistory:
-        """Coupled response at ``velocity`` (m/s) from the restored steady state."""
+    def response(self, velocity: float, log=None, history: AeroelasticHistory | None = None) -> AeroelasticHistory:
+        """Coupled response at ``velocity`` (m/s) from the restored steady state; ``history`` (optional)
+        is filled step by step, so it keeps the steps before a divergence."""
         dt, _, n = self.time_step(velocity)
         s = self.settings
         kw = {k: getattr(s, k) for k in ("pseudo_levels", "s_top") if getattr(s, k) is not None}
@@ -342,29 +346,52 @@ class FlutterProblem:
         return aeroelastic_response(self.solver, self.bc, self.modes, self.model, velocity=velocity,
                                     density=self.density, c_ref=self.c_ref, dt=dt, n_steps=n, q0dot=self.q0dot,
                                     integrator=s.integrator, time_order=s.time_order, max_inner=s.max_inner,
-                                    inner_tol=s.inner_tol, q_tol=s.q_tol, log=log, **kw)
+                                    inner_tol=s.inner_tol, q_tol=s.q_tol, log=log, history=history, **kw)
+
+
+#: a diverged response is identified while its largest coordinate stays below this multiple of its
+#: first-period maximum (the linear part of the growth)
+GROWTH_CUT = 10.0
 
 
 def response_damping(problem: FlutterProblem, velocity: float, log=None) -> DampingSample:
     """Run one response at ``velocity`` (m/s) and return its critical (least damped) mode.
 
     A diverged flow solution or an unidentifiable record gives a sample with NaN damping and
-    ``error`` set (no exception).
+    ``error`` set (no exception). Exception: when the flow diverges after at least one period of
+    the lowest mode, the steps before are identified (up to 90 % of them, and while the largest
+    coordinate stays under ``GROWTH_CUT`` times its first-period maximum), and a critical mode with
+    negative damping (the growth that made the flow diverge) is kept as an unstable sample, with
+    ``note`` saying so.
     """
     s = problem.settings
     dt, dt_s, n = problem.time_step(velocity)
     t0 = _time.perf_counter()
     smp = DampingSample(velocity=float(velocity), damping_ratio=math.nan, frequency_hz=math.nan, dt=dt, dt_s=dt_s,
                         n_steps=n)
+    h = AeroelasticHistory()
+    diverged = None
     try:
-        h = problem.response(velocity)
+        problem.response(velocity, history=h)
     except SolverDivergence as exc:
-        smp.error = f"flow diverged: {exc}"
-        smp.wall_time_s = _time.perf_counter() - t0
-        return smp
+        diverged = f"flow diverged: {exc}"
     smp.history, smp.wall_time_s = h, _time.perf_counter() - t0
     f = problem.model.frequencies_hz
+    n_min = int(math.ceil(n / max(s.periods, 1.0)))          # one period of the lowest mode
+    if diverged and len(h.q) < n_min:
+        smp.error = diverged + f" (after {len(h.q)} of {n} steps: too short to identify)"
+        return smp
     q = h.arrays()["q"]
+    if diverged:
+        # identify the linear growth only: up to 90 % of the steps, and before the largest
+        # coordinate exceeds GROWTH_CUT times its first-period maximum (the blow-up is not modal)
+        a = np.max(np.abs(q), axis=1)
+        over = np.flatnonzero(a > GROWTH_CUT * a[:n_min].max())
+        q = q[:min(int(0.9 * len(q)), int(over[0]) if over.size else len(q))]
+        if len(q) < n_min:
+            smp.error = diverged + (f" (after {len(h.q)} of {n} steps; {len(q)} before the growth left the "
+                                    f"linear range: too short to identify)")
+            return smp
     try:
         modes, amps = identify_coupled_modes(q, dt_s, order=2 * problem.model.n_modes + s.extra_order,
                                              skip_fraction=s.skip_fraction, min_amplitude=s.min_amplitude,
@@ -372,10 +399,15 @@ def response_damping(problem: FlutterProblem, velocity: float, log=None) -> Damp
         if not modes:
             raise IdentificationError("no oscillatory mode above the amplitude threshold")
     except IdentificationError as exc:
-        smp.error = f"identification failed: {exc}"
+        smp.error = (diverged + "; " if diverged else "") + f"identification failed: {exc}"
         return smp
     k = int(np.argmin([m.damping_ratio for m in modes]))
     crit = modes[k]
+    if diverged:
+        if not crit.damping_ratio < 0.0:
+            smp.error = diverged + f" (the {len(h.q)} steps before show no growing mode)"
+            return smp
+        smp.note = diverged + f"; identified from the first {len(q)} of the {len(h.q)} steps before"
     smp.modes, smp.damping_ratio, smp.frequency_hz = modes, crit.damping_ratio, crit.frequency_hz
     # cross-check: log decrement on the coordinate the critical mode dominates (>= 90 % of its modal amplitude)
     share = amps[k] / np.maximum(amps.sum(axis=0), 1e-300)
@@ -388,8 +420,9 @@ def response_damping(problem: FlutterProblem, velocity: float, log=None) -> Damp
             pass
     if log:
         ld = "" if smp.log_decrement_damping is None else f" (log dec {smp.log_decrement_damping:+.4f})"
+        cut = "" if smp.note is None else f"; flow diverged at step {len(h.q) + 1}, identified before it"
         log(f"  M {problem.mach:.3f}  V {velocity:7.2f} m/s: critical mode {crit.frequency_hz:6.2f} Hz, "
-            f"damping {crit.damping_ratio:+.4f}{ld}; {n} steps, {smp.wall_time_s:.1f} s")
+            f"damping {crit.damping_ratio:+.4f}{ld}; {len(h.q)} steps{cut}, {smp.wall_time_s:.1f} s")
     return smp
 
 
