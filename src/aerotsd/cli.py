@@ -59,7 +59,8 @@ def _flutter(args) -> int:
     out = Path(args.output) if args.output else Path(case.name)
     t0 = time.perf_counter()
     try:
-        pts = run_flutter_case(case, base, out, mach=args.mach, workers=args.workers, verbose=not args.quiet)
+        pts = run_flutter_case(case, base, out, mach=args.mach, workers=args.workers, verbose=not args.quiet,
+                               resume=args.resume)
     except (MystranError, OptionalDependencyError) as exc:
         print(f"error: structure: {exc}", file=sys.stderr)
         return 1
@@ -96,6 +97,9 @@ def build_parser() -> argparse.ArgumentParser:
     fl.add_argument("-o", "--output", help="output folder (default: a folder named after the case)")
     fl.add_argument("--mach", type=float, nargs="+", help="run only these Mach numbers of the case")
     fl.add_argument("--workers", type=int, default=1, help="Mach points in parallel processes")
+    fl.add_argument("--resume", action="store_true",
+                    help="reuse the responses an earlier (interrupted) run of the same case saved in "
+                         "OUTDIR/checkpoints: finished points are kept, saved responses replayed")
     fl.add_argument("-q", "--quiet", action="store_true")
     fl.set_defaults(func=_flutter)
     return p

@@ -324,3 +324,122 @@ def test_diverged_response_leaves_out_the_blow_up():
     q = np.array(smp.history.q)[:int(0.9 * 135)]
     modes, _ = S.identify_coupled_modes(q, 1.0 / (12 * 38.17), order=6, skip_fraction=0.1)
     assert abs(min(m.damping_ratio for m in modes) + 0.15) > 0.05
+
+
+# ---- results files and checkpoints ------------------------------------------------------------
+
+def _sample(v, z, f, n=5, **kw):
+    from aerotsd.aeroelastic.coupling import AeroelasticHistory
+
+    rng = np.random.default_rng(int(v))
+    h = AeroelasticHistory(t=list(np.arange(n) * 1e-3), q=list(rng.normal(size=(n, 2))),
+                           qdot=list(rng.normal(size=(n, 2))), Q=list(rng.normal(size=(n, 2))),
+                           CL=list(rng.normal(size=n)), inner=list(rng.integers(1, 12, n)), wall_time=1.5)
+    m = IdentifiedMode(frequency_hz=f, omega_rad_s=2 * math.pi * f, damped_frequency_hz=f * 0.999,
+                       damping_ratio=z, decay_rate=-z * 2 * math.pi * f, amplitude=0.7, phase_rad=0.3)
+    return DampingSample(v, z, f, modes=(m, _mode(98.0, 0.004)), history=h, dt=0.4, dt_s=1e-3, n_steps=n,
+                         wall_time_s=2.0, **kw)
+
+
+def test_flutter_h5_round_trip(tmp_path):
+    # everything a point and its responses carry comes back exactly (float64 attributes, JSON
+    # floats written with repr), so post-processing and resuming see what the run saw
+    from aerotsd.flutter.boundary import write_flutter_h5
+    from aerotsd.flutter.store import read_flutter_h5
+
+    s1 = _sample(300.0, 0.01, 13.1, log_decrement_damping=0.011)
+    s2 = _sample(330.0, -0.02, 14.2, note="flow diverged: ...; identified from the first 200 steps")
+    s3 = DampingSample(400.0, math.nan, math.nan, error="flow diverged: residual 1e45")
+    pt = FlutterPoint(mach=0.96, density=0.06339, mass_ratio=225.82, flutter_speed_m_s=310.0,
+                      flutter_frequency_hz=13.5, fsi=0.31, freq_ratio=0.36, samples=[s1, s2, s3], wall_time_s=12.0)
+    bad = FlutterPoint(mach=1.141, density=0.07834, mass_ratio=None, flutter_speed_m_s=math.nan,
+                       flutter_frequency_hz=math.nan, fsi=math.nan, freq_ratio=math.nan, status="failed",
+                       message="FlutterSearchError: no zero crossing")
+    back = read_flutter_h5(write_flutter_h5([pt, bad], tmp_path / "f.h5"))
+    assert [p.mach for p in back] == [0.96, 1.141]
+    p, b = back
+    assert (p.flutter_speed_m_s, p.fsi, p.wall_time_s, p.status) == (310.0, 0.31, 12.0, "ok")
+    assert b.status == "failed" and b.mass_ratio is None and "no zero crossing" in b.message
+    for got, want in zip(p.samples, pt.samples):
+        assert got.velocity == want.velocity and got.modes == want.modes
+        assert (got.error, got.note, got.log_decrement_damping) == (want.error, want.note, want.log_decrement_damping)
+        assert math.isnan(want.damping_ratio) == math.isnan(got.damping_ratio)
+        if want.history is None:
+            assert got.history is None
+        else:
+            for k, v in want.history.arrays().items():
+                assert np.array_equal(got.history.arrays()[k], v), k
+
+
+def test_find_flutter_replays_saved_responses(monkeypatch):
+    # a search fed its own saved responses asks for the same speeds and computes none of them
+    from types import SimpleNamespace
+
+    import aerotsd.flutter.search as S
+    from aerotsd.flutter.store import cached_sample
+
+    calls = []
+
+    def fake(problem, v, log=None):
+        calls.append(v)
+        z = 0.02 * (V0 - v) / 50.0
+        return DampingSample(v, z, 13.0 + 0.01 * (v - 250.0), modes=(_mode(13.0 + 0.01 * (v - 250.0), z),))
+
+    monkeypatch.setattr(S, "response_damping", fake)
+    prob = SimpleNamespace(mach=0.96, density=0.06339, mass_ratio=225.82, steady_wall_time_s=0.0,
+                           model=SimpleNamespace(damping_ratios=np.zeros(1)))
+    seen = []
+    first = S.find_flutter(prob, 250.0, on_sample=lambda smp: seen.append(len(smp)))
+    n = len(calls)
+    assert seen == list(range(1, n + 1))              # called after every response
+    again = S.find_flutter(prob, 250.0, replay=lambda v: cached_sample(first.samples, v))
+    assert len(calls) == n
+    assert again.flutter_speed_m_s == first.flutter_speed_m_s
+    part = S.find_flutter(prob, 250.0, replay=lambda v: cached_sample(first.samples[:2], v))
+    assert len(calls) == 2 * n - 2 and part.flutter_speed_m_s == first.flutter_speed_m_s
+
+
+def test_flutter_cli_resume_after_interruption(tmp_path, capsys):
+    # an uninterrupted run; the same run cut after two responses (its checkpoint truncated) and
+    # resumed: the two saved responses are replayed, the rest recomputed, and the flutter point is
+    # the same to the last bit (the computation is deterministic); resuming a finished run
+    # recomputes nothing; a checkpoint of another case is not used
+    import h5py
+
+    from aerotsd.flutter.store import checkpoint_path, load_checkpoint, save_checkpoint
+
+    text = textwrap.dedent("""
+    name: tiny
+    geometry: {planform: agard445, section: NACA 65A004}
+    grid: {n_chord: 10, n_span: 5, dz0: 0.06, x_upstream: 4, x_downstream: 5, z_far: 4, y_outboard: 1.0}
+    steady: {max_iter: 200}
+    output: {plots: false}
+    flutter: {points: experiment, mach: [0.96], steps_per_period: 8, periods: 2, max_inner: 2,
+              growth: 1.3, max_samples: 5}
+    """)
+    case = tmp_path / "case.yaml"
+    case.write_text(text)
+    out = tmp_path / "out"
+
+    def run(*extra):
+        rc = main(["flutter", str(case), "-o", str(out), *extra])
+        return rc, capsys.readouterr().out, read_boundary_csv(out / "flutter_boundary.csv")[0]
+
+    rc, log, full = run()
+    ck = checkpoint_path(out, 0.96)
+    with h5py.File(ck) as f:
+        stamp = str(f.attrs["fingerprint"])
+    samples, done, why = load_checkpoint(ck, stamp)
+    assert done is not None and why == "" and len(samples) >= 3, log
+    save_checkpoint(ck, stamp, samples[:2])                       # as if stopped after two responses
+    rc2, log2, resumed = run("--resume")
+    assert "2 saved response(s)" in log2 and log2.count("(saved response)") == 2, log2
+    assert log2.count("critical mode") == log.count("critical mode") - 2
+    assert rc2 == rc and resumed["status"] == full["status"]
+    for k in ("flutter_speed_m_s", "flutter_frequency_hz", "fsi"):
+        assert resumed[k] == full[k] or (math.isnan(resumed[k]) and math.isnan(full[k])), k
+    rc3, log3, again = run("--resume")
+    assert "not recomputed" in log3 and "critical mode" not in log3 and "steady" not in log3, log3
+    case.write_text(text.replace("max_iter: 200", "max_iter: 201"))
+    rc4, log4, _ = run("--resume")
+    assert "fingerprint differs" in log4 and log4.count("critical mode") == log.count("critical mode"), log4

@@ -9,7 +9,9 @@ the other points still run.
 Outputs in OUTDIR: ``flutter_boundary.csv`` (columns ``mach,fsi,freq_ratio,flutter_speed_m_s,
 flutter_frequency_hz,mass_ratio`` then status, density, the experiment and the errors),
 ``damping_M0.960.png`` per Mach, ``flutter_boundary.png`` (FSI and frequency ratio against Mach
-with the experiment) and ``flutter.h5`` (resolved case, every sample's histories).
+with the experiment) and ``flutter.h5`` (resolved case, every sample's histories; read back by
+``store.read_flutter_h5``). ``checkpoints/M0.960.h5``: each point's responses as they finish, which
+``resume`` replays (an interrupted run loses at most the response it was computing).
 """
 
 from __future__ import annotations
@@ -17,7 +19,6 @@ from __future__ import annotations
 import dataclasses
 
 import csv
-import json
 import math
 import os
 import tempfile
@@ -28,7 +29,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .search import DampingSample, FlutterPoint, FlutterProblem, ResponseSettings, find_flutter, load_experiment
+from .search import FlutterPoint, FlutterProblem, ResponseSettings, find_flutter, load_experiment
+from .store import cached_sample, checkpoint_path, fingerprint, load_checkpoint, save_checkpoint, write_point_group
 
 __all__ = ["CSV_COLUMNS", "load_structure", "response_settings", "solve_point", "run_flutter_case", "write_boundary_csv",
            "write_flutter_h5", "read_boundary_csv"]
@@ -104,13 +106,36 @@ def _set_threads(n: int | None) -> None:
         numba.set_num_threads(max(1, min(int(n), numba.config.NUMBA_NUM_THREADS)))
 
 
-def solve_point(case, base_dir, point, model, *, threads: int | None = None, verbose: bool = True) -> FlutterPoint:
-    """Steady solve + flutter search of one point; never raises: failures give status "failed"."""
+def solve_point(case, base_dir, point, model, *, threads: int | None = None, verbose: bool = True,
+                checkpoint: Path | None = None, resume: bool = False) -> FlutterPoint:
+    """Steady solve + flutter search of one point; never raises: failures give status "failed".
+
+    ``checkpoint``: file saved after every response and at the end (:mod:`.store`); with
+    ``resume`` a finished point is taken from it and the saved responses of an unfinished one are
+    replayed instead of recomputed.
+    """
     _set_threads(threads)
     log = (lambda s: print(s, flush=True)) if verbose else None
     t0 = _time.perf_counter()
     f = case.flutter
     s = case.structure
+    stamp, saved = None, []
+    if checkpoint is not None:
+        from ..io.flutter_case import flutter_case_to_yaml
+
+        stamp = fingerprint(flutter_case_to_yaml(case), point)
+        if resume:
+            saved, done, why = load_checkpoint(checkpoint, stamp)
+            if done is not None:
+                if log:
+                    log(f"M {point.mach:.3f}: finished in {checkpoint.name} ({done.status}): not recomputed")
+                return done
+            if log and saved:
+                log(f"M {point.mach:.3f}: {len(saved)} saved response(s) in {checkpoint.name} are replayed")
+            elif log and why != "no checkpoint":
+                log(f"M {point.mach:.3f}: {why}")
+    replay = (lambda v: cached_sample(saved, v)) if saved else None
+    on_sample = (lambda smp: save_checkpoint(checkpoint, stamp, smp)) if checkpoint is not None else None
     try:
         prob = FlutterProblem.from_case(case.steady_case(point.mach), model, base_dir=base_dir, density=point.density,
                                         mass_ratio=point.mass_ratio, settings=response_settings(f, point.mach), x0=s.x0)
@@ -125,7 +150,8 @@ def solve_point(case, base_dir, point, model, *, threads: int | None = None, ver
                 f"{prob.time_step(point.velocity_guess)[2]} steps per response")
         fp = find_flutter(prob, point.velocity_guess, growth=f.growth, max_bracket=f.max_bracket,
                           damping_tol=f.damping_tol, speed_rtol=f.speed_rtol, max_samples=f.max_samples,
-                          b_s=f.b_s, omega_alpha=f.omega_alpha, structural_g=s.structural_g, log=log)
+                          b_s=f.b_s, omega_alpha=f.omega_alpha, structural_g=s.structural_g, log=log,
+                          replay=replay, on_sample=on_sample)
     except Exception as exc:   # noqa: BLE001 -- one failed point must not stop the others
         samples = getattr(exc, "samples", [])
         fp = FlutterPoint(mach=point.mach, density=point.density, mass_ratio=point.mass_ratio,
@@ -135,6 +161,8 @@ def solve_point(case, base_dir, point, model, *, threads: int | None = None, ver
         if log:
             log(f"M {point.mach:.3f}: FAILED: {fp.message}")
     fp.wall_time_s = _time.perf_counter() - t0
+    if checkpoint is not None:
+        save_checkpoint(checkpoint, stamp, fp.samples, fp)
     if log and fp.status == "ok":
         log(f"M {point.mach:.3f}: flutter at {fp.flutter_speed_m_s:.2f} m/s, {fp.flutter_frequency_hz:.2f} Hz, "
             f"FSI {fp.fsi:.4f}, freq. ratio {fp.freq_ratio:.4f} ({len(fp.samples)} responses, {fp.wall_time_s:.0f} s)")
@@ -207,35 +235,17 @@ def write_flutter_h5(points: list[FlutterPoint], path: Path, case=None) -> Path:
 
             f.attrs["case_yaml"] = flutter_case_to_yaml(case)
         for p in points:
-            g = f.create_group(f"M{p.mach:.3f}")
-            for k in ("mach", "density", "flutter_speed_m_s", "flutter_frequency_hz", "fsi", "freq_ratio",
-                      "structural_g", "wall_time_s", "steady_wall_time_s"):
-                g.attrs[k] = float(getattr(p, k))
-            g.attrs["mass_ratio"] = math.nan if p.mass_ratio is None else float(p.mass_ratio)
-            g.attrs["status"], g.attrs["message"] = p.status, p.message
-            for i, s in enumerate(p.samples):
-                _write_sample(g.create_group(f"sample_{i:02d}"), s)
+            write_point_group(f.create_group(f"M{p.mach:.3f}"), p)
     return path
 
 
-def _write_sample(g, s: DampingSample) -> None:
-    for k in ("velocity", "damping_ratio", "frequency_hz", "dt", "dt_s", "wall_time_s"):
-        g.attrs[k] = float(getattr(s, k))
-    g.attrs["n_steps"] = int(s.n_steps)
-    g.attrs["log_decrement_damping"] = math.nan if s.log_decrement_damping is None else s.log_decrement_damping
-    g.attrs["error"] = s.error or ""
-    g.attrs["note"] = s.note or ""
-    g.attrs["modes"] = json.dumps([dict(frequency_hz=m.frequency_hz, damping_ratio=m.damping_ratio,
-                                        amplitude=m.amplitude) for m in s.modes])
-    if s.history is not None:
-        for k, v in s.history.arrays().items():
-            g.create_dataset(k, data=v)
-        g.attrs["response_wall_time_s"] = float(s.history.wall_time)
-
-
 def run_flutter_case(case, base_dir, outdir, *, mach: list[float] | None = None, workers: int = 1,
-                     verbose: bool = True) -> list[FlutterPoint]:
-    """Search every flutter point of ``case`` (restricted to ``mach``) and write the outputs to ``outdir``."""
+                     verbose: bool = True, resume: bool = False) -> list[FlutterPoint]:
+    """Search every flutter point of ``case`` (restricted to ``mach``) and write the outputs to ``outdir``.
+
+    Every response is checkpointed in ``outdir/checkpoints``; ``resume`` reuses those of an earlier
+    (interrupted) run of the same case instead of recomputing them.
+    """
     points = case.resolved_points(mach)
     model = load_structure(case.structure, base_dir)
     outdir = Path(outdir)
@@ -251,10 +261,12 @@ def run_flutter_case(case, base_dir, outdir, *, mach: list[float] | None = None,
               f"({', '.join(f'{v:.2f}' for v in model.frequencies_hz)} Hz), g = {case.structure.structural_g}; "
               f"{workers} worker(s) x {threads} thread(s)", flush=True)
     if workers == 1:
-        results = [solve_point(case, base_dir, p, model, verbose=verbose) for p in points]
+        results = [solve_point(case, base_dir, p, model, verbose=verbose, checkpoint=checkpoint_path(outdir, p.mach),
+                               resume=resume) for p in points]
     else:
         with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as ex:
-            futs = [ex.submit(solve_point, case, base_dir, p, model, threads=threads, verbose=verbose) for p in points]
+            futs = [ex.submit(solve_point, case, base_dir, p, model, threads=threads, verbose=verbose,
+                              checkpoint=checkpoint_path(outdir, p.mach), resume=resume) for p in points]
             results = []
             for p, fu in zip(points, futs):
                 try:

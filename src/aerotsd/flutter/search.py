@@ -562,7 +562,7 @@ def _tracked_root(samples, match: float = 0.25) -> tuple[float, float]:
 def find_flutter(problem: FlutterProblem, v_guess: float, *, growth: float = 1.1, max_bracket: int = 8,
                  damping_tol: float = 1e-3, speed_rtol: float = 5e-3, max_samples: int = 14,
                  b_s: float = B_S, omega_alpha: float = OMEGA_ALPHA, structural_g: float | None = None,
-                 log=None) -> FlutterPoint:
+                 log=None, replay=None, on_sample=None) -> FlutterPoint:
     """Flutter point of ``problem`` by :func:`find_zero_crossing` on the critical damping(V).
 
     The reported speed and frequency interpolate one mode between the closest stable and unstable
@@ -572,13 +572,21 @@ def find_flutter(problem: FlutterProblem, v_guess: float, *, growth: float = 1.1
     refined to |damping| < ``damping_tol`` or a bracket narrower than ``speed_rtol``.
     b_s (m) and omega_alpha (rad/s) define fsi and freq_ratio (defaults: the data file header).
     Raises :class:`FlutterSearchError` (its ``samples`` hold the responses) when there is no point.
+    ``replay(v) -> DampingSample | None``: a saved response at speed v, used instead of computing it
+    (resuming from a checkpoint); ``on_sample(samples)`` is called after every response.
     """
     t0 = _time.perf_counter()
     samples: list[DampingSample] = []
 
     def damping(v):
-        smp = response_damping(problem, v, log=log)
+        smp = replay(v) if replay is not None else None
+        if smp is None:
+            smp = response_damping(problem, v, log=log)
+        elif log:
+            log(f"  M {problem.mach:.3f}  V {v:7.2f} m/s: damping {smp.damping_ratio:+.4f} (saved response)")
         samples.append(smp)
+        if on_sample is not None:
+            on_sample(samples)
         by_speed[float(v)] = smp
         if smp.error and log:
             log(f"  M {problem.mach:.3f}  V {v:7.2f} m/s: {smp.error}")
