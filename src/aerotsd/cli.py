@@ -60,9 +60,12 @@ def _flutter(args) -> int:
     t0 = time.perf_counter()
     try:
         pts = run_flutter_case(case, base, out, mach=args.mach, workers=args.workers, verbose=not args.quiet,
-                               resume=args.resume)
-    except (MystranError, OptionalDependencyError) as exc:
+                               resume=args.resume, scheduler=args.scheduler)
+    except MystranError as exc:
         print(f"error: structure: {exc}", file=sys.stderr)
+        return 1
+    except OptionalDependencyError as exc:
+        print(f"error: {exc}", file=sys.stderr)
         return 1
     failed = [p for p in pts if p.status != "ok"]
     if not args.quiet:
@@ -100,6 +103,8 @@ def build_parser() -> argparse.ArgumentParser:
     fl.add_argument("--resume", action="store_true",
                     help="reuse the responses an earlier (interrupted) run of the same case saved in "
                          "OUTDIR/checkpoints: finished points are kept, saved responses replayed")
+    fl.add_argument("--scheduler", metavar="ADDRESS",
+                    help="run the Mach points as tasks on a Dask cluster (tcp://host:8786; needs aerotsd[cluster])")
     fl.add_argument("-q", "--quiet", action="store_true")
     fl.set_defaults(func=_flutter)
     return p

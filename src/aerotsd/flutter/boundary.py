@@ -239,12 +239,49 @@ def write_flutter_h5(points: list[FlutterPoint], path: Path, case=None) -> Path:
     return path
 
 
+def _failed_worker(p, exc) -> FlutterPoint:
+    return FlutterPoint(mach=p.mach, density=p.density, mass_ratio=p.mass_ratio, flutter_speed_m_s=math.nan,
+                        flutter_frequency_hz=math.nan, fsi=math.nan, freq_ratio=math.nan, status="failed",
+                        message=f"worker failed: {type(exc).__name__}: {exc}")
+
+
+def _run_on_cluster(scheduler: str, case, base_dir, points, model, outdir, verbose, resume) -> list[FlutterPoint]:
+    """Each point as one task on a Dask cluster (``distributed``); results come back to this process."""
+    try:
+        from distributed import Client
+    except ImportError as exc:
+        from ..structure.errors import OptionalDependencyError
+
+        raise OptionalDependencyError(f"--scheduler needs the Dask 'distributed' package ({exc}); "
+                                      "pip install aerotsd[cluster]") from None
+    try:
+        client = Client(scheduler, timeout="10s")
+    except (OSError, TimeoutError) as exc:
+        raise ValueError(f"--scheduler: cannot connect to the Dask scheduler at {scheduler!r}: {exc}") from None
+    with client:
+        if verbose:
+            print(f"Dask scheduler {scheduler}: {len(client.scheduler_info().get('workers', {}))} worker(s); "
+                  "the points' logs go to the workers' output", flush=True)
+        futs = [client.submit(solve_point, case, base_dir, p, model, verbose=verbose,
+                              checkpoint=checkpoint_path(outdir, p.mach), resume=resume, pure=False) for p in points]
+        results = []
+        for p, fu in zip(points, futs):
+            try:
+                results.append(fu.result())
+            except Exception as exc:   # noqa: BLE001 -- a lost task fails its point only
+                results.append(_failed_worker(p, exc))
+        return results
+
+
 def run_flutter_case(case, base_dir, outdir, *, mach: list[float] | None = None, workers: int = 1,
-                     verbose: bool = True, resume: bool = False) -> list[FlutterPoint]:
+                     verbose: bool = True, resume: bool = False, scheduler: str | None = None) -> list[FlutterPoint]:
     """Search every flutter point of ``case`` (restricted to ``mach``) and write the outputs to ``outdir``.
 
     Every response is checkpointed in ``outdir/checkpoints``; ``resume`` reuses those of an earlier
-    (interrupted) run of the same case instead of recomputing them.
+    (interrupted) run of the same case instead of recomputing them. ``scheduler``: address of a
+    Dask scheduler (``tcp://host:8786``): the points run as tasks on its workers instead of local
+    processes (``workers`` is then unused; case, structure files and ``outdir`` must be at the same
+    paths on the workers, e.g. a shared file system, for checkpoints to be kept).
     """
     points = case.resolved_points(mach)
     model = load_structure(case.structure, base_dir)
@@ -259,8 +296,11 @@ def run_flutter_case(case, base_dir, outdir, *, mach: list[float] | None = None,
     if verbose:
         print(f"flutter case '{case.name}': {len(points)} point(s), {model.n_modes} modes "
               f"({', '.join(f'{v:.2f}' for v in model.frequencies_hz)} Hz), g = {case.structure.structural_g}; "
-              f"{workers} worker(s) x {threads} thread(s)", flush=True)
-    if workers == 1:
+              + (f"Dask scheduler {scheduler}" if scheduler else f"{workers} worker(s) x {threads} thread(s)"),
+              flush=True)
+    if scheduler is not None:
+        results = _run_on_cluster(scheduler, case, base_dir, points, model, outdir, verbose, resume)
+    elif workers == 1:
         results = [solve_point(case, base_dir, p, model, verbose=verbose, checkpoint=checkpoint_path(outdir, p.mach),
                                resume=resume) for p in points]
     else:
@@ -272,10 +312,7 @@ def run_flutter_case(case, base_dir, outdir, *, mach: list[float] | None = None,
                 try:
                     results.append(fu.result())
                 except Exception as exc:   # noqa: BLE001 -- a crashed worker fails its point only
-                    results.append(FlutterPoint(mach=p.mach, density=p.density, mass_ratio=p.mass_ratio,
-                                                flutter_speed_m_s=math.nan, flutter_frequency_hz=math.nan,
-                                                fsi=math.nan, freq_ratio=math.nan, status="failed",
-                                                message=f"worker failed: {type(exc).__name__}: {exc}"))
+                    results.append(_failed_worker(p, exc))
     write_boundary_csv(results, outdir / "flutter_boundary.csv")
     write_flutter_h5(results, outdir / "flutter.h5", case)
     if case.output.plots:
