@@ -82,7 +82,7 @@ def _write_samples(g, samples) -> None:
 
 
 def _read_samples(g) -> list[DampingSample]:
-    names = sorted(k for k in g if k.startswith("sample_"))
+    names = sorted((k for k in g if k.startswith("sample_")), key=lambda k: int(k.split("_")[1]))
     return [read_sample(g[k]) for k in names]
 
 
