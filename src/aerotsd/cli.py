@@ -61,6 +61,10 @@ def _flutter(args) -> int:
     try:
         pts = run_flutter_case(case, base, out, mach=args.mach, workers=args.workers, verbose=not args.quiet,
                                resume=args.resume, scheduler=args.scheduler)
+    except KeyboardInterrupt:
+        print(f"interrupted: the responses computed so far are in {out / 'checkpoints'}; run the same "
+              "command with --resume to continue", file=sys.stderr)
+        return 130
     except MystranError as exc:
         print(f"error: structure: {exc}", file=sys.stderr)
         return 1

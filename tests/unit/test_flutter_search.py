@@ -443,3 +443,15 @@ def test_flutter_cli_resume_after_interruption(tmp_path, capsys):
     case.write_text(text.replace("max_iter: 200", "max_iter: 201"))
     rc4, log4, _ = run("--resume")
     assert "fingerprint differs" in log4 and log4.count("critical mode") == log.count("critical mode"), log4
+
+
+def test_flutter_interrupt_says_how_to_resume(tmp_path, capsys, monkeypatch):
+    # Ctrl-C during a run: no traceback, exit status 130, and the way to continue
+    import aerotsd.flutter.boundary as B
+
+    def interrupted(*a, **k):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(B, "run_flutter_case", interrupted)
+    rc, err = _flutter(tmp_path, GOOD, capsys)
+    assert rc == 130 and "--resume" in err and "checkpoints" in err and "Traceback" not in err
