@@ -455,3 +455,25 @@ def test_flutter_interrupt_says_how_to_resume(tmp_path, capsys, monkeypatch):
     monkeypatch.setattr(B, "run_flutter_case", interrupted)
     rc, err = _flutter(tmp_path, GOOD, capsys)
     assert rc == 130 and "--resume" in err and "checkpoints" in err and "Traceback" not in err
+
+
+def test_flutter_h5_of_earlier_versions_reads(tmp_path):
+    # files written before the full mode record kept frequency, damping and amplitude only: the
+    # rest follows from them (omega = 2 pi f, decay = -zeta omega; phase unknown: NaN)
+    import json
+
+    from aerotsd.flutter.store import read_sample
+
+    with h5py.File(tmp_path / "old.h5", "w") as f:
+        g = f.create_group("sample_00")
+        for k, v in dict(velocity=300.0, damping_ratio=0.01, frequency_hz=13.0, dt=0.4, dt_s=1e-3,
+                         wall_time_s=2.0, n_steps=5, log_decrement_damping=math.nan, error="").items():
+            g.attrs[k] = v
+        g.attrs["modes"] = json.dumps([dict(frequency_hz=13.0, damping_ratio=0.01, amplitude=0.5)])
+        s = read_sample(g)
+    m = s.modes[0]
+    assert s.history is None and s.note is None and s.log_decrement_damping is None
+    assert m.omega_rad_s == pytest.approx(2 * math.pi * 13.0, rel=1e-15)
+    assert m.decay_rate == pytest.approx(-0.01 * 2 * math.pi * 13.0, rel=1e-15)
+    assert m.damped_frequency_hz == pytest.approx(13.0 * math.sqrt(1 - 1e-4), rel=1e-15)
+    assert math.isnan(m.phase_rad) and m.amplitude == 0.5
