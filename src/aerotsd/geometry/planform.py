@@ -72,7 +72,7 @@ class Planform:
             if bad.size:
                 raise GeometryError(name, f"must be finite at every station; got {a[bad[0]]} at index {bad[0]}")
             arrays[name] = a
-        y, x_le, chord = arrays["y"], arrays["x_le"], arrays["chord"]
+        y, chord = arrays["y"], arrays["chord"]
         if y.size < 2:
             raise GeometryError("y", f"needs at least 2 stations (root and tip); got {y.size}")
         for name in ("x_le", "chord"):
