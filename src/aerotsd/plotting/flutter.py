@@ -21,7 +21,8 @@ def plot_damping(point, path: Path) -> Path:
 
     Open grey markers: every mode kept; filled: the critical (least damped) mode of each response;
     line: the flutter mode (in each response the mode nearest the flutter frequency, within 25 %);
-    crosses: the log-decrement cross-check; dashed: the flutter speed (if found).
+    crosses: the log-decrement cross-check; squares: damping from a record cut short by a flow
+    divergence (``DampingSample.note``); dashed: the flutter speed (if found).
     """
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 4))
     samples = sorted((s for s in point.samples if s.history is not None), key=lambda s: s.velocity)
@@ -40,6 +41,9 @@ def plot_damping(point, path: Path) -> Path:
     ld = [(s.velocity, s.log_decrement_damping) for s in ok if s.log_decrement_damping is not None]
     if ld:
         ax1.plot(*zip(*ld), "x", color="C3", label="log decrement")
+    cut = [(s.velocity, s.damping_ratio) for s in ok if getattr(s, "note", None)]
+    if cut:
+        ax1.plot(*zip(*cut), "s", mfc="none", color="C3", ms=8, label="record cut short (flow diverged)")
     ax1.axhline(0.0, color="k", lw=0.8)
     for ax in (ax1, ax2):
         if math.isfinite(point.flutter_speed_m_s):
@@ -49,7 +53,7 @@ def plot_damping(point, path: Path) -> Path:
     ax1.set_ylabel("damping ratio")
     ax2.set_ylabel("frequency (Hz)")
     lo = min([s.damping_ratio for s in ok] + [-0.01])
-    ax1.set_ylim(max(lo, -0.15) - 0.005, 0.2)
+    ax1.set_ylim(1.05 * max(lo, -0.3) - 0.005, 0.21)       # strongly unstable samples in view
     ax1.legend(fontsize=8)
     title = f"M = {point.mach:.3f}, rho = {point.density:.4g} kg/m^3"
     if math.isfinite(point.flutter_speed_m_s):
