@@ -62,8 +62,8 @@ def test_frequency_within_5pct_of_yates(plate, k):
 @pytest.mark.parametrize("k", [
     0, 1,
     pytest.param(2, marks=pytest.mark.xfail(strict=True, reason=(
-        "nominal-density plate, mesh-converged: 2nd bending 51.0 Hz = +5.3 % vs Yates 48.35 Hz "
-        "(+0.5 % vs GVT 50.70 Hz); see structure/README.md"))),
+        "nominal-density plate, 30 x 42: 2nd bending 50.93 Hz = +5.3 % vs Yates 48.35 Hz "
+        "(+0.4 % vs GVT 50.70 Hz; 51.00 Hz, +5.5 %, on 60 x 84); see structure/README.md"))),
     3,
 ])
 def test_nominal_plate_frequency_within_5pct_of_yates(nominal_plate, k):
