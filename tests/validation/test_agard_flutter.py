@@ -6,6 +6,15 @@ experiment at M = 0.499, 0.678, 0.901, 0.954 and 0.960. The boundary of
 frequencies, as the seed used them; its default grid and time step) is computed once; each Mach
 number is a separate test. Slow: about 4 responses of about 47 s per Mach number on one core,
 16 min in all (``AEROTSD_FLUTTER_WORKERS`` Mach points in parallel, default 1).
+
+The supersonic points M = 1.072 and 1.141 are computed and reported, not validated (issue: "also
+computed and reported with their errors"): a regression guard on the time-marched steady state,
+the supersonic responses and the search holds them to the values documented in the README
+(36 x 18 cells, 24 steps per period of mode 4). Bound 1 %: twice the search's 0.5 % speed
+tolerance (the result is deterministic; grid and time-step changes move it by 4-5.5 %, README).
+They are 41-48 % above the experiment, as inviscid TSD and Euler results of the seed's literature
+are; the guard also asks for more than 30 % above it, so that an unexplained move towards the
+experiment is looked at too. About 18 min more with ``AEROTSD_FLUTTER_WORKERS=2``.
 """
 
 import math
@@ -24,16 +33,21 @@ ROOT = Path(__file__).resolve().parents[2]
 MACH = (0.499, 0.678, 0.901, 0.954, 0.960)
 
 
-@pytest.fixture(scope="module")
-def boundary(tmp_path_factory):
+def _boundary(tmp_path_factory, mach):
+    """The example's boundary at ``mach`` with g = 0: (rows by Mach, output folder)."""
     data = yaml.safe_load((ROOT / "examples" / "agard445" / "flutter.yaml").read_text())
     data["structure"]["structural_g"] = 0.0
-    data["flutter"]["mach"] = list(MACH)
+    data["flutter"]["mach"] = list(mach)
     case = FlutterCase.model_validate(data)
     out = tmp_path_factory.mktemp("agard_flutter")
     run_flutter_case(case, ROOT / "examples" / "agard445", out, workers=int(os.environ.get("AEROTSD_FLUTTER_WORKERS", 1)),
                      verbose=True)
     return {round(r["mach"], 3): r for r in read_boundary_csv(out / "flutter_boundary.csv")}, out
+
+
+@pytest.fixture(scope="module")
+def boundary(tmp_path_factory):
+    return _boundary(tmp_path_factory, MACH)
 
 
 # Observed on the default 36 x 18 grid (README): FSI -0.3/+1.3/-2.0/+3.9/+0.8 %, frequency ratio
@@ -52,3 +66,21 @@ def test_flutter_point_matches_experiment(boundary, mach):
     assert abs(r["freq_ratio_error_pct"]) <= 10.0, \
         f"M {mach}: frequency ratio {r['freq_ratio']:.4f} vs {r['freq_ratio_experiment']:.4f}"
     assert (out / f"damping_M{mach:.3f}.png").is_file()
+
+
+SUPERSONIC = {1.072: (0.4512, 0.5080), 1.141: (0.5953, 0.6731)}     # documented FSI, frequency ratio
+
+
+@pytest.fixture(scope="module")
+def supersonic(tmp_path_factory):
+    return _boundary(tmp_path_factory, SUPERSONIC)[0]
+
+
+@pytest.mark.parametrize("mach", list(SUPERSONIC))
+def test_supersonic_flutter_point_is_reproduced(supersonic, mach):
+    r = supersonic[mach]
+    assert r["status"] == "ok", r["message"]
+    fsi, ratio = SUPERSONIC[mach]
+    assert r["fsi"] == pytest.approx(fsi, rel=0.01), r["fsi"]
+    assert r["freq_ratio"] == pytest.approx(ratio, rel=0.01), r["freq_ratio"]
+    assert r["fsi_error_pct"] > 30.0, r["fsi_error_pct"]

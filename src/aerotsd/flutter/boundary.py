@@ -239,10 +239,19 @@ def write_flutter_h5(points: list[FlutterPoint], path: Path, case=None) -> Path:
     return path
 
 
-def _failed_worker(p, exc) -> FlutterPoint:
-    return FlutterPoint(mach=p.mach, density=p.density, mass_ratio=p.mass_ratio, flutter_speed_m_s=math.nan,
-                        flutter_frequency_hz=math.nan, fsi=math.nan, freq_ratio=math.nan, status="failed",
-                        message=f"worker failed: {type(exc).__name__}: {exc}")
+def _collect(points, futures) -> list[FlutterPoint]:
+    """Results of the futures (local processes or Dask tasks), in point order; a crashed worker or
+    a lost task fails its point only."""
+    results = []
+    for p, fu in zip(points, futures):
+        try:
+            results.append(fu.result())
+        except Exception as exc:   # noqa: BLE001
+            results.append(FlutterPoint(mach=p.mach, density=p.density, mass_ratio=p.mass_ratio,
+                                        flutter_speed_m_s=math.nan, flutter_frequency_hz=math.nan, fsi=math.nan,
+                                        freq_ratio=math.nan, status="failed",
+                                        message=f"worker failed: {type(exc).__name__}: {exc}"))
+    return results
 
 
 def _run_on_cluster(scheduler: str, case, base_dir, points, model, outdir, verbose, resume) -> list[FlutterPoint]:
@@ -264,13 +273,7 @@ def _run_on_cluster(scheduler: str, case, base_dir, points, model, outdir, verbo
                   "the points' logs go to the workers' output", flush=True)
         futs = [client.submit(solve_point, case, base_dir, p, model, verbose=verbose,
                               checkpoint=checkpoint_path(outdir, p.mach), resume=resume, pure=False) for p in points]
-        results = []
-        for p, fu in zip(points, futs):
-            try:
-                results.append(fu.result())
-            except Exception as exc:   # noqa: BLE001 -- a lost task fails its point only
-                results.append(_failed_worker(p, exc))
-        return results
+        return _collect(points, futs)
 
 
 def run_flutter_case(case, base_dir, outdir, *, mach: list[float] | None = None, workers: int = 1,
@@ -307,12 +310,7 @@ def run_flutter_case(case, base_dir, outdir, *, mach: list[float] | None = None,
         with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as ex:
             futs = [ex.submit(solve_point, case, base_dir, p, model, threads=threads, verbose=verbose,
                               checkpoint=checkpoint_path(outdir, p.mach), resume=resume) for p in points]
-            results = []
-            for p, fu in zip(points, futs):
-                try:
-                    results.append(fu.result())
-                except Exception as exc:   # noqa: BLE001 -- a crashed worker fails its point only
-                    results.append(_failed_worker(p, exc))
+            results = _collect(points, futs)
     write_boundary_csv(results, outdir / "flutter_boundary.csv")
     write_flutter_h5(results, outdir / "flutter.h5", case)
     if case.output.plots:

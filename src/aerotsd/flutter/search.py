@@ -377,21 +377,21 @@ def response_damping(problem: FlutterProblem, velocity: float, log=None) -> Damp
         diverged = f"flow diverged: {exc}"
     smp.history, smp.wall_time_s = h, _time.perf_counter() - t0
     f = problem.model.frequencies_hz
-    n_min = int(math.ceil(n / max(s.periods, 1.0)))          # one period of the lowest mode
-    if diverged and len(h.q) < n_min:
-        smp.error = diverged + f" (after {len(h.q)} of {n} steps: too short to identify)"
-        return smp
     q = h.arrays()["q"]
     if diverged:
         # identify the linear growth only: up to 90 % of the steps, and before the largest
         # coordinate exceeds GROWTH_CUT times its first-period maximum (the blow-up is not modal)
-        a = np.max(np.abs(q), axis=1)
-        over = np.flatnonzero(a > GROWTH_CUT * a[:n_min].max())
-        q = q[:min(int(0.9 * len(q)), int(over[0]) if over.size else len(q))]
-        if len(q) < n_min:
-            smp.error = diverged + (f" (after {len(h.q)} of {n} steps; {len(q)} before the growth left the "
-                                    f"linear range: too short to identify)")
+        n_min = int(math.ceil(n / max(s.periods, 1.0)))      # one period of the lowest mode
+        end = 0
+        if len(q) >= n_min:
+            a = np.max(np.abs(q), axis=1)
+            over = np.flatnonzero(a > GROWTH_CUT * a[:n_min].max())
+            end = min(int(0.9 * len(q)), int(over[0]) if over.size else len(q))
+        if end < n_min:
+            smp.error = diverged + (f" (after {len(h.q)} of {n} steps, {end} of them in the linear range: "
+                                    f"too short to identify)")
             return smp
+        q = q[:end]
     try:
         modes, amps = identify_coupled_modes(q, dt_s, order=2 * problem.model.n_modes + s.extra_order,
                                              skip_fraction=s.skip_fraction, min_amplitude=s.min_amplitude,

@@ -41,7 +41,7 @@ def plot_damping(point, path: Path) -> Path:
     ld = [(s.velocity, s.log_decrement_damping) for s in ok if s.log_decrement_damping is not None]
     if ld:
         ax1.plot(*zip(*ld), "x", color="C3", label="log decrement")
-    cut = [(s.velocity, s.damping_ratio) for s in ok if getattr(s, "note", None)]
+    cut = [(s.velocity, s.damping_ratio) for s in ok if s.note]
     if cut:
         ax1.plot(*zip(*cut), "s", mfc="none", color="C3", ms=8, label="record cut short (flow diverged)")
     ax1.axhline(0.0, color="k", lw=0.8)
