@@ -1,7 +1,7 @@
 """Verification of the TSD flow solver in its quasi-2-D limit: flat-plate lift slope and its grid
 convergence (subsonic against 2 pi / beta, supersonic against Ackeret), exact up/down symmetry of symmetric sections, a captured transonic shock (position,
-jump relation, discrete conservation) and the pitching flat plate against Theodorsen's theory,
-with a time-step convergence check of the second-order time differencing.
+jump relation, discrete conservation) and the pitching flat plate against Theodorsen's theory
+(M = 0.1) and Possio's (M = 0.678, compressible), with a time-step convergence check of the second-order time differencing.
 
 Every grid is quasi-2-D: one span cell, symmetry on both span faces, chord 1, so J = 1 and x = xi.
 Observed values (quiet machine, HEAD 20e8566) are quoted next to each tolerance.
@@ -9,7 +9,6 @@ Observed values (quiet machine, HEAD 20e8566) are quoted next to each tolerance.
 
 import numpy as np
 import pytest
-from scipy.special import hankel2
 
 from aerotsd.geometry import LiftingSurface, Planform, biconvex, flat_plate, naca4
 from aerotsd.grid.sheared import WAKE, WING, GridSpec, build_sheared_grid
@@ -19,6 +18,7 @@ from aerotsd.tsd.coefficients import TIME_SCHEMES, nasa_ames
 from aerotsd.tsd.loads import compute_loads
 from aerotsd.tsd.march import SinusoidalMotion, SteadyControls, run_forced, solve_steady
 from aerotsd.tsd.solver import BlockSolver
+from aerotsd.tsd.theory import possio_pitch, theodorsen_pitch
 
 
 @pytest.fixture(scope="module", autouse=True)
@@ -391,15 +391,6 @@ M_PITCH = 0.1
 A_PITCH = np.radians(0.5)
 
 
-def _theodorsen(k, a=-0.5):
-    """cl/alpha and cm_{c/4}/alpha (e^{i omega t}, k on the semichord, axis at x/b = a)."""
-    C = hankel2(1, k) / (hankel2(1, k) + 1j * hankel2(0, k))
-    cl = np.pi * (1j * k + a * k * k) + 2.0 * np.pi * C * (1.0 + (0.5 - a) * 1j * k)
-    cm = (np.pi / 2.0) * (-(0.5 - a) * 1j * k + (1.0 / 8.0 + a * a) * k * k) \
-        + np.pi * (a + 0.5) * C * (1.0 + (0.5 - a) * 1j * k)
-    return cl, cm
-
-
 def _march_dual_time(solver, bc, motion, steps_per_cycle, n_cycles, inner_tol, max_inner=400):
     """run_forced with its dual-time internal iterations converged to ``inner_tol`` (pseudo step
     cycled over 6 levels up to s = 10, the steady ADI sequence); first harmonics of the last cycle."""
@@ -408,8 +399,8 @@ def _march_dual_time(solver, bc, motion, steps_per_cycle, n_cycles, inner_tol, m
     return dict(h.harmonics, inner=np.array(h.inner))
 
 
-def _pitch_case(grid, k):
-    solver, bc = _setup(grid, M_PITCH, flat_plate(), 0.0, [pitch_shape(grid, 0.25)])
+def _pitch_case(grid, k, mach=M_PITCH):
+    solver, bc = _setup(grid, mach, flat_plate(), 0.0, [pitch_shape(grid, 0.25)])
     # the steady state at alpha = 0, q = 0 is phi = 0 exactly, which is the initial state
     motion = SinusoidalMotion(omega=2.0 * k, amplitude=np.array([A_PITCH]), mean=np.array([0.0]))
     return solver, bc, motion
@@ -433,8 +424,29 @@ def test_pitching_flat_plate_matches_theodorsen(k):
     """
     solver, bc, motion = _pitch_case(_grid(60, far=30.0, dz0=0.25 / 60, cluster=1.0), k)
     H = _march_dual_time(solver, bc, motion, steps_per_cycle=32, n_cycles=3, inner_tol=1e-4)
-    tcl, tcm = _theodorsen(k)
+    tcl, tcm = theodorsen_pitch(k)
     for name, val, ref in (("cl", H["cl"][0], tcl), ("cm", H["cm"][0], tcm)):
+        mag = abs(val) / abs(ref) - 1.0
+        ph = np.degrees(np.angle(val / ref))
+        assert abs(mag) < 0.03, (name, k, mag, ph)
+        assert abs(ph) < 3.0, (name, k, mag, ph)
+
+
+@pytest.mark.parametrize("k", [0.1, 0.2])
+def test_pitching_flat_plate_matches_possio(k):
+    """Compressible unsteady flow: M = 0.678 (the AGARD 445.6 point), pitch about c/4, 0.5 deg,
+    against Possio's equation (aerotsd.tsd.theory, 400 panels: its own error 5e-4). k = 0.1-0.2
+    spans the flutter reduced frequencies of that point (0.12-0.15 on the root semichord).
+    This is where A = M^2, B = 2 M^2 and the nonreflecting far field act; at M = 0.1 they hardly
+    do. Same grid, steps and bounds (3 %, 3 deg) as the Theodorsen test.
+    Observed (TSD / Possio - 1, phase difference):
+        k = 0.1: cl +0.73 % -0.08 deg, cm +2.17 % +1.13 deg
+        k = 0.2: cl -0.13 % +0.06 deg, cm +0.81 % +0.40 deg
+    """
+    solver, bc, motion = _pitch_case(_grid(60, far=30.0, dz0=0.25 / 60, cluster=1.0), k, mach=0.678)
+    H = _march_dual_time(solver, bc, motion, steps_per_cycle=32, n_cycles=3, inner_tol=1e-4)
+    pcl, pcm = possio_pitch(0.678, k, n=400)
+    for name, val, ref in (("cl", H["cl"][0], pcl), ("cm", H["cm"][0], pcm)):
         mag = abs(val) / abs(ref) - 1.0
         ph = np.degrees(np.angle(val / ref))
         assert abs(mag) < 0.03, (name, k, mag, ph)
