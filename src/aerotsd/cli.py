@@ -58,6 +58,18 @@ def _flutter(args) -> int:
     case.resolved_points(args.mach)     # a --mach that is not a point of the case: error before any work
     out = Path(args.output) if args.output else Path(case.name)
     t0 = time.perf_counter()
+    if args.aero == "dlm":
+        from .flutter.linear import run_dlm_case
+
+        pts = run_dlm_case(case, base, out, mach=args.mach, verbose=not args.quiet)
+        failed = [p for p in pts if p.status != "ok"]
+        if not args.quiet:
+            print(f"wrote {out / 'flutter_boundary.csv'}, {out / 'flutter_dlm.h5'} ({time.perf_counter() - t0:.0f} s)")
+        if failed:
+            print(f"error: {len(failed)} of {len(pts)} flutter point(s) failed: "
+                  + "; ".join(f"M {p.mach}: {p.message}" for p in failed), file=sys.stderr)
+            return 3
+        return 0
     try:
         pts = run_flutter_case(case, base, out, mach=args.mach, workers=args.workers, verbose=not args.quiet,
                                resume=args.resume, scheduler=args.scheduler)
@@ -109,6 +121,9 @@ def build_parser() -> argparse.ArgumentParser:
                          "OUTDIR/checkpoints: finished points are kept, saved responses replayed")
     fl.add_argument("--scheduler", metavar="ADDRESS",
                     help="run the Mach points as tasks on a Dask cluster (tcp://host:8786; needs aerotsd[cluster])")
+    fl.add_argument("--aero", choices=("tsd", "dlm"), default="tsd",
+                    help="tsd: coupled TSD responses (default); dlm: the linear doublet-lattice k method "
+                         "(subsonic points, settings flutter.dlm), a cross-check in seconds")
     fl.add_argument("-q", "--quiet", action="store_true")
     fl.set_defaults(func=_flutter)
     return p

@@ -94,6 +94,23 @@ class FlutterPointSpec(_Model):
     velocity_guess: float = Field(gt=0.0, description="start of the speed bracket, m/s")
 
 
+class DLMSpec(_Model):
+    """Linear cross-check ``aerotsd flutter --aero dlm`` (:mod:`aerotsd.flutter.linear`)."""
+
+    n_span: int = Field(20, ge=1, le=200, description="spanwise strips of boxes")
+    n_chord: int = Field(14, ge=1, le=100, description="chordwise boxes per strip")
+    k_max: float = Field(1.2, gt=0.0, description="highest reduced frequency omega b_s / U of the k sweep")
+    k_min: float = Field(0.05, gt=0.0, description="lowest (the highest speed)")
+    n_k: int = Field(40, ge=4, le=2000, description="reduced frequencies of the sweep (geometric)")
+    n_gl: int = Field(64, ge=16, le=2000, description="Gauss points of the kernel integral")
+
+    @model_validator(mode="after")
+    def _range(self):
+        if not self.k_min < self.k_max:
+            raise ValueError(f"k_min: must be below k_max = {self.k_max}, got {self.k_min}")
+        return self
+
+
 class FlutterSpec(_Model):
     """Flutter points and search controls (see :mod:`aerotsd.flutter.search`)."""
 
@@ -124,6 +141,7 @@ class FlutterSpec(_Model):
     max_samples: int = Field(14, ge=2, le=100)
     b_s: float = Field(0.27935, gt=0.0, description="reference semichord of the flutter speed index, m")
     omega_alpha: float = Field(239.3, gt=0.0, description="reference torsion frequency, rad/s")
+    dlm: DLMSpec = DLMSpec()
 
     @field_validator("mach")
     @classmethod

@@ -67,7 +67,7 @@ def plot_damping(point, path: Path) -> Path:
     return Path(path)
 
 
-def plot_boundary(points, path: Path, experiment=None) -> Path:
+def plot_boundary(points, path: Path, experiment=None, label: str = "aerotsd (TSD)") -> Path:
     """Flutter speed index (top) and frequency ratio (bottom) against Mach, with the experiment rows."""
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(6, 7), sharex=True)
     pts = sorted((p for p in points if p.status == "ok"), key=lambda p: p.mach)
@@ -77,8 +77,8 @@ def plot_boundary(points, path: Path, experiment=None) -> Path:
         a2.plot(m, [r["freq_ratio"] for r in experiment], "ks--", mfc="none", label="experiment (Yates 1987)")
     if pts:
         m = [p.mach for p in pts]
-        a1.plot(m, [p.fsi for p in pts], "o-", color="C0", label="aerotsd (TSD)")
-        a2.plot(m, [p.freq_ratio for p in pts], "o-", color="C0", label="aerotsd (TSD)")
+        a1.plot(m, [p.fsi for p in pts], "o-", color="C0", label=label)
+        a2.plot(m, [p.freq_ratio for p in pts], "o-", color="C0", label=label)
     failed = [p.mach for p in points if p.status != "ok"]
     for k, mf in enumerate(failed):
         for ax in (a1, a2):
@@ -95,3 +95,29 @@ def plot_boundary(points, path: Path, experiment=None) -> Path:
     plt.close(fig)
     return Path(path)
 
+
+
+def plot_vg(table: dict, path: Path, mach: float, speed: float = math.nan) -> Path:
+    """V-g diagram of a k-method sweep: required damping g (left) and frequency (right) of each
+    branch against speed; the flutter speed as a vertical line."""
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
+    U, f, g = table["speed"], table["frequency_hz"], table["g"]
+    for r in range(U.shape[1]):
+        a1.plot(U[:, r], g[:, r], ".-", ms=3, label=f"branch {r + 1}")
+        a2.plot(U[:, r], f[:, r], ".-", ms=3, label=f"branch {r + 1}")
+    a1.axhline(0.0, color="k", lw=0.8)
+    for ax in (a1, a2):
+        if math.isfinite(speed):
+            ax.axvline(speed, color="C3", ls=":", lw=1, label=f"flutter {speed:.1f} m/s")
+        ax.set_xlabel("speed (m/s)")
+        ax.set_xlim(0.0, 2.0 * speed if math.isfinite(speed) else None)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    a1.set_ylim(-0.3, 0.3)
+    a1.set_ylabel("required structural damping g")
+    a2.set_ylabel("frequency (Hz)")
+    fig.suptitle(f"doublet lattice, k method: M = {mach:.3f}", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return Path(path)

@@ -1,0 +1,181 @@
+"""Doublet-lattice method (DLM) for a planar half wing, and linear flutter by the k method.
+
+The linear frequency-domain counterpart of the TSD solver, used as a cross-check: same planform,
+same modes (splined with the infinite plate spline), same generalised-force definition
+Q_rs = q_inf int dCp_s h_r dS. Boxes: ``n_span`` strips x ``n_chord`` equal chordwise boxes; a
+pressure doublet on each box's quarter-chord line, the normalwash imposed at its three-quarter
+chord mid-span point (influence matrix: `reference.py`, compiled in `kernels.py`).
+
+Flutter (k method): for each reduced frequency k = omega b / U the modal equations
+[-omega^2 M + (1 + i g) K - q_inf A(k)] q = 0 with q_inf = rho (omega b / k)^2 / 2 become the
+eigenproblem K^{-1} (M + rho b^2 A / (2 k^2)) q = lambda q, lambda = (1 + i g) / omega^2; a branch
+whose required damping g crosses zero (rising with speed U = omega b / k) flutters there.
+Branches are followed from high k (the in-vacuo modes) by nearest eigenvalue; the crossing is
+refined by bisection in k.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import kernels as K
+
+__all__ = ["BoxLattice", "modal_boxes", "KMethodResult", "k_method"]
+
+
+@dataclass
+class BoxLattice:
+    """Boxes of a planar half wing (root at y = 0), in the planform's length unit."""
+
+    P: np.ndarray      # [n, 2] collocation points (3/4 chord of the box, mid-span)
+    F: np.ndarray      # [n, 2] force points (1/4 chord, mid-span)
+    A: np.ndarray      # [n, 2] inboard end of the doublet line
+    B: np.ndarray      # [n, 2] outboard end
+    dx: np.ndarray     # [n] box chord at mid-span
+    area: np.ndarray   # [n]
+    n_gl: int = 64     # Gauss-Legendre points of the kernel integral I1 (AIC to 1e-4, lift to 6e-4)
+
+    @classmethod
+    def from_planform(cls, planform, n_span: int = 20, n_chord: int = 14, n_gl: int = 64) -> "BoxLattice":
+        for name, v, lo in (("n_span", n_span, 1), ("n_chord", n_chord, 1), ("n_gl", n_gl, 16)):
+            if int(v) != v or v < lo:
+                raise ValueError(f"{name}: must be an integer >= {lo}, got {v}")
+        y = np.linspace(0.0, planform.semispan, n_span + 1)
+        ya, yb = y[:-1], y[1:]
+        ym = 0.5 * (ya + yb)
+        s, c = np.meshgrid(np.arange(n_span), np.arange(n_chord), indexing="ij")
+        s, c = s.ravel(), c.ravel()
+        f = c / n_chord
+        df = 1.0 / n_chord
+
+        def xat(frac, yy):
+            return planform.x_le_at(yy) + frac * planform.chord_at(yy)
+
+        return cls(P=np.column_stack([xat(f + 0.75 * df, ym[s]), ym[s]]),
+                   F=np.column_stack([xat(f + 0.25 * df, ym[s]), ym[s]]),
+                   A=np.column_stack([xat(f + 0.25 * df, ya[s]), ya[s]]),
+                   B=np.column_stack([xat(f + 0.25 * df, yb[s]), yb[s]]),
+                   dx=df * planform.chord_at(ym[s]),
+                   area=0.5 * df * (planform.chord_at(ya[s]) + planform.chord_at(yb[s])) * (yb[s] - ya[s]),
+                   n_gl=int(n_gl))
+
+    @property
+    def n(self) -> int:
+        return self.dx.size
+
+    def aic(self, mach: float, om: float) -> np.ndarray:
+        """Influence matrix D (w/U = D dCp) at Mach ``mach`` and omega/U = ``om`` (1/length)."""
+        if not (np.isfinite(mach) and 0.0 <= mach < 1.0):
+            raise ValueError(f"mach: the subsonic doublet lattice needs 0 <= M < 1, got {mach}")
+        if not (np.isfinite(om) and om >= 0.0):
+            raise ValueError(f"omega/U: must be >= 0, got {om}")
+        x, w = np.polynomial.legendre.leggauss(self.n_gl)
+        D = np.empty((self.n, self.n), dtype=np.complex128)
+        K.aic(self.P, self.A, self.B, self.dx, float(mach), float(om), x, w, D)
+        return D
+
+    def pressures(self, mach: float, om: float, w: np.ndarray) -> np.ndarray:
+        """dCp [n, m] for normalwash columns w [n, m] (w/U at the collocation points)."""
+        return np.linalg.solve(self.aic(mach, om), w)
+
+
+@dataclass
+class ModalBoxes:
+    """Mode r at the boxes: deflection and slope at the collocation points, deflection at the force points."""
+
+    h: np.ndarray       # [n, m]
+    dhdx: np.ndarray    # [n, m]
+    hf: np.ndarray      # [n, m]
+
+
+def modal_boxes(model, lattice: BoxLattice, *, component: str = "T3", merge_tol: float = 2.8e-3,
+                step: float = 1e-4) -> ModalBoxes:
+    """Spline the (SI) modes of ``model`` to the boxes (infinite plate spline; slopes by central
+    differences of the spline, ``step`` in metres). Nodes closer than ``merge_tol`` are merged."""
+    from ..aeroelastic.coupling import _unique_nodes
+    from ..interp.plate_spline import InfinitePlateSpline
+
+    m = model.to_si()
+    pts, wm = _unique_nodes(m.node_xyz[:, :2], m.component(component).T, merge_tol)
+    n = lattice.n
+    P, F = lattice.P, lattice.F
+    tx = np.concatenate([P[:, 0] - step, P[:, 0] + step, P[:, 0], F[:, 0]])
+    ty = np.concatenate([P[:, 1], P[:, 1], P[:, 1], F[:, 1]])
+    ips = InfinitePlateSpline(pts[:, 0], pts[:, 1], tx, ty)
+    v = np.stack([np.asarray(ips(wm[:, r])[0]) for r in range(m.n_modes)], axis=1)
+    return ModalBoxes(h=v[2 * n:3 * n], dhdx=(v[n:2 * n] - v[:n]) / (2.0 * step), hf=v[3 * n:])
+
+
+def aero_matrix(lattice: BoxLattice, boxes: ModalBoxes, mach: float, k: float, b_ref: float) -> np.ndarray:
+    """A[r, s](k) = sum_boxes dCp_s h_r dS (Q = q_inf A q), k = omega b_ref / U."""
+    om = k / b_ref
+    dcp = lattice.pressures(mach, om, boxes.dhdx + 1j * om * boxes.h)
+    return (boxes.hf * lattice.area[:, None]).T @ dcp
+
+
+@dataclass
+class KMethodResult:
+    speed: float                 # flutter speed (m/s), nan if no crossing
+    frequency_hz: float
+    branch: int                  # index of the branch (in-vacuo mode order) that flutters
+    k: float
+    table: dict = field(default_factory=dict)   # k, and per branch speed, frequency_hz, g [n_k, n_modes]
+
+
+def k_method(lattice: BoxLattice, boxes: ModalBoxes, model, mach: float, density: float, b_ref: float,
+             k_values=None, rtol: float = 1e-4) -> KMethodResult:
+    """Linear flutter of ``model`` (SI, structural damping from its damping ratios as g = 2 zeta)."""
+    m = model.to_si()
+    Mg = np.diag(m.generalized_masses)
+    Kg = np.diag(m.generalized_stiffnesses * (1.0 + 2j * m.damping_ratios))
+    ks = np.geomspace(1.2, 0.05, 60) if k_values is None else np.sort(np.asarray(k_values, float))[::-1]
+
+    def eig(k):
+        A = aero_matrix(lattice, boxes, mach, k, b_ref)
+        return np.linalg.eigvals(np.linalg.solve(Kg, Mg + 0.5 * density * (b_ref / k) ** 2 * A))
+
+    def follow(lam, prev):
+        out, used = np.empty_like(prev), set()
+        for r, p in enumerate(prev):
+            d = np.abs(lam - p)
+            d[list(used)] = np.inf
+            j = int(np.argmin(d))
+            used.add(j)
+            out[r] = lam[j]
+        return out
+
+    lams = [None] * ks.size
+    lam0 = eig(ks[0])
+    lams[0] = lam0[np.argsort(-lam0.real)]          # in-vacuo order at the highest k
+    for i in range(1, ks.size):
+        lams[i] = follow(eig(ks[i]), lams[i - 1])
+    L = np.array(lams)
+    with np.errstate(invalid="ignore"):      # Re lambda < 0: no real frequency (NaN)
+        om = 1.0 / np.sqrt(L.real)
+    g = L.imag / L.real
+    U = om * b_ref / ks[:, None]
+    table = dict(k=ks, speed=U, frequency_hz=om / (2.0 * np.pi), g=g)
+    best = None
+    for r in range(L.shape[1]):
+        for i in range(ks.size - 1):
+            if g[i, r] < 0.0 <= g[i + 1, r] and np.isfinite(U[i + 1, r]):
+                if best is None or U[i, r] < best[0]:
+                    best = (U[i, r], r, i)
+                break
+    if best is None:
+        return KMethodResult(np.nan, np.nan, -1, np.nan, table)
+    _, r, i = best
+    ka, kb, la = ks[i], ks[i + 1], L[i, r]
+    while kb / ka < 1.0 - rtol:
+        km = np.sqrt(ka * kb)
+        lam = eig(km)
+        lt = lam[np.argmin(np.abs(lam - la))]
+        if lt.imag / lt.real < 0.0:
+            ka, la = km, lt
+        else:
+            kb = km
+    omf = 1.0 / np.sqrt(la.real)
+    return KMethodResult(speed=float(omf * b_ref / ka), frequency_hz=float(omf / (2 * np.pi)), branch=r,
+                         k=float(ka), table=table)

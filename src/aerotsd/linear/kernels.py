@@ -1,0 +1,97 @@
+"""Compiled doublet-lattice influence matrix; the formulas and their sources are in `reference.py`
+(the NumPy twin, tested against this to round-off)."""
+
+from __future__ import annotations
+
+import math
+
+import numba as nb
+from numba import prange
+
+_JIT = dict(parallel=True, cache=True, fastmath=False, error_model="numpy")
+
+
+@nb.njit(cache=True, inline="always")
+def _segment(px, py, ax, ay, bx, by):
+    r0x, r0y = bx - ax, by - ay
+    r1x, r1y = px - ax, py - ay
+    r2x, r2y = px - bx, py - by
+    cz = r1x * r2y - r1y * r2x
+    if abs(cz) <= 1e-14:
+        return 0.0
+    n1 = math.sqrt(r1x * r1x + r1y * r1y)
+    n2 = math.sqrt(r2x * r2x + r2y * r2y)
+    dot = (r0x * r1x + r0y * r1y) / n1 - (r0x * r2x + r0y * r2y) / n2
+    return dot / cz / (4.0 * math.pi)
+
+
+@nb.njit(cache=True, inline="always")
+def _trailing(px, py, ax, ay, sign):
+    dx, dy = px - ax, py - ay
+    if abs(dy) <= 1e-14:
+        return 0.0
+    r = math.sqrt(dx * dx + dy * dy)
+    return sign * (1.0 + dx / r) / dy / (4.0 * math.pi)
+
+
+@nb.njit(cache=True, inline="always")
+def _increment(x0, y0, mach, om, gl_x, gl_w):
+    """K1 e^{-i om x0} - K1(om = 0) of the planar kernel."""
+    b2 = 1.0 - mach * mach
+    r1 = abs(y0)
+    if r1 < 1e-12:
+        if x0 > 0.0:
+            return -2.0 * (complex(math.cos(om * x0), -math.sin(om * x0)) - 1.0)
+        return 0.0j
+    R = math.sqrt(x0 * x0 + b2 * r1 * r1)
+    u1 = (mach * R - x0) / (b2 * r1)
+    k1 = om * r1
+    th1 = math.atan(u1)
+    half = 0.5 * (0.5 * math.pi - th1)
+    mid = 0.5 * (0.5 * math.pi + th1)
+    s = 0.0j
+    for q in range(gl_x.size):
+        th = half * gl_x[q] + mid
+        ph = -k1 * math.tan(th)
+        s += gl_w[q] * math.cos(th) * complex(math.cos(ph), math.sin(ph))
+    i1 = half * s
+    ph = -k1 * u1
+    k = -i1 - (mach * r1 / R) * complex(math.cos(ph), math.sin(ph)) / math.sqrt(1.0 + u1 * u1)
+    k0 = -(1.0 + x0 / R)
+    return k * complex(math.cos(om * x0), -math.sin(om * x0)) - k0
+
+
+@nb.njit(**_JIT)
+def aic(P, A, B, dx, mach, om, gl_x, gl_w, D):
+    """D[n, n] (out, complex) of boxes: collocation P[n, 2], doublet lines A -> B [n, 2], chords dx[n]."""
+    n = dx.size
+    beta = math.sqrt(1.0 - mach * mach)
+    for i in prange(n):
+        px, py = P[i, 0], P[i, 1]
+        for j in range(n):
+            acc = 0.0j
+            for image in range(2):
+                if image == 0:
+                    ax, ay, bx, by = A[j, 0], A[j, 1], B[j, 0], B[j, 1]
+                else:
+                    ax, ay, bx, by = B[j, 0], -B[j, 1], A[j, 0], -A[j, 1]
+                # steady horseshoe of strength dx/2 in (x / beta, y)
+                w0 = (_trailing(px / beta, py, ax / beta, ay, -1.0)
+                      + _segment(px / beta, py, ax / beta, ay, bx / beta, by)
+                      + _trailing(px / beta, py, bx / beta, by, 1.0))
+                acc += 0.5 * dx[j] * w0
+                if om == 0.0:
+                    continue
+                e = 0.5 * (by - ay)
+                tl = (bx - ax) / (by - ay)
+                xb = px - 0.5 * (ax + bx)
+                yb = py - 0.5 * (ay + by)
+                pm = _increment(xb + e * tl, yb + e, mach, om, gl_x, gl_w)
+                p0 = _increment(xb, yb, mach, om, gl_x, gl_w)
+                pp = _increment(xb - e * tl, yb - e, mach, om, gl_x, gl_w)
+                qa = (pm - 2.0 * p0 + pp) / (2.0 * e * e)
+                qb = (pp - pm) / (2.0 * e)
+                fp = ((yb * yb * qa + yb * qb + p0) * 2.0 * e / (yb * yb - e * e)
+                      + (0.5 * qb + yb * qa) * math.log((yb - e) ** 2 / (yb + e) ** 2) + 2.0 * e * qa)
+                acc -= dx[j] / (8.0 * math.pi) * fp
+            D[i, j] = acc
