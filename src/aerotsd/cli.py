@@ -58,21 +58,14 @@ def _flutter(args) -> int:
     case.resolved_points(args.mach)     # a --mach that is not a point of the case: error before any work
     out = Path(args.output) if args.output else Path(case.name)
     t0 = time.perf_counter()
-    if args.aero == "dlm":
-        from .flutter.linear import run_dlm_case
-
-        pts = run_dlm_case(case, base, out, mach=args.mach, verbose=not args.quiet)
-        failed = [p for p in pts if p.status != "ok"]
-        if not args.quiet:
-            print(f"wrote {out / 'flutter_boundary.csv'}, {out / 'flutter_dlm.h5'} ({time.perf_counter() - t0:.0f} s)")
-        if failed:
-            print(f"error: {len(failed)} of {len(pts)} flutter point(s) failed: "
-                  + "; ".join(f"M {p.mach}: {p.message}" for p in failed), file=sys.stderr)
-            return 3
-        return 0
     try:
-        pts = run_flutter_case(case, base, out, mach=args.mach, workers=args.workers, verbose=not args.quiet,
-                               resume=args.resume, scheduler=args.scheduler)
+        if args.aero == "dlm":
+            from .flutter.linear import run_dlm_case
+
+            pts = run_dlm_case(case, base, out, mach=args.mach, verbose=not args.quiet)
+        else:
+            pts = run_flutter_case(case, base, out, mach=args.mach, workers=args.workers, verbose=not args.quiet,
+                                   resume=args.resume, scheduler=args.scheduler)
     except KeyboardInterrupt:
         print(f"interrupted: the responses computed so far are in {out / 'checkpoints'}; run the same "
               "command with --resume to continue", file=sys.stderr)
@@ -85,7 +78,8 @@ def _flutter(args) -> int:
         return 1
     failed = [p for p in pts if p.status != "ok"]
     if not args.quiet:
-        print(f"wrote {out / 'flutter_boundary.csv'}, {out / 'flutter.h5'} ({time.perf_counter() - t0:.0f} s)")
+        h5 = "flutter_dlm.h5" if args.aero == "dlm" else "flutter.h5"
+        print(f"wrote {out / 'flutter_boundary.csv'}, {out / h5} ({time.perf_counter() - t0:.0f} s)")
     if failed:
         print(f"error: {len(failed)} of {len(pts)} flutter point(s) failed: "
               + "; ".join(f"M {p.mach}: {p.message}" for p in failed), file=sys.stderr)

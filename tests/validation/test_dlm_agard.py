@@ -71,3 +71,22 @@ def test_dlm_lattice_convergence(coarse, tmp_path):
     fine = _run(tmp_path, [0.678], 20, 14)[0]
     assert fine.fsi == pytest.approx(pts[1].fsi, rel=0.015)
     assert fine.freq_ratio == pytest.approx(pts[1].freq_ratio, rel=0.015)
+
+
+def test_cli_aero_dlm(tmp_path, capsys):
+    """``aerotsd flutter CASE --aero dlm``: rc 0 and the CSV for a subsonic point; a supersonic
+    one gives rc 3 and says the method is subsonic only; a bad dlm setting is a case error."""
+    from aerotsd.cli import main
+
+    case = tmp_path / "case.yaml"
+    case.write_text("name: tiny\ngeometry: {planform: agard445}\noutput: {plots: false}\n"
+                    "flutter: {points: experiment, dlm: {n_span: 6, n_chord: 4, n_k: 12}}\n")
+    assert main(["flutter", str(case), "-o", str(tmp_path / "a"), "-q", "--aero", "dlm", "--mach", "0.678"]) == 0
+    row = read_boundary_csv(tmp_path / "a" / "flutter_boundary.csv")[0]
+    assert row["status"] == "ok" and 0.35 < row["fsi"] < 0.5
+    assert main(["flutter", str(case), "-o", str(tmp_path / "b"), "-q", "--aero", "dlm", "--mach", "1.141"]) == 3
+    assert "subsonic only" in capsys.readouterr().err
+    case.write_text("name: tiny\ngeometry: {planform: agard445}\n"
+                    "flutter: {points: experiment, dlm: {k_min: 2.0, k_max: 1.0}}\n")
+    assert main(["flutter", str(case), "-o", str(tmp_path / "c"), "-q", "--aero", "dlm"]) == 2
+    assert "k_min" in capsys.readouterr().err
