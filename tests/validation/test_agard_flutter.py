@@ -68,6 +68,25 @@ def test_flutter_point_matches_experiment(boundary, mach):
     assert (out / f"damping_M{mach:.3f}.png").is_file()
 
 
+@pytest.mark.parametrize("mach", [0.499, 0.678])
+def test_tsd_agrees_with_doublet_lattice_at_low_mach(boundary, tmp_path, mach):
+    """Cross-verification with an independent method: at M = 0.499 and 0.678 the flow is linear
+    potential flow for both, so the TSD point and the doublet-lattice k method (same case,
+    20 x 14 boxes) must agree. Observed: FSI 1.0 / 1.2 %, frequency ratio 2.2 / 2.2 % apart.
+    Bounds 2.5 % and 4 %: the TSD's grid and step (0.7 %), the lattice (0.7 %) and the 4 %
+    thickness the DLM leaves out."""
+    from aerotsd.flutter.linear import run_dlm_case
+    from aerotsd.io.flutter_case import load_flutter_case
+
+    case, base = load_flutter_case(ROOT / "examples" / "agard445" / "flutter.yaml")
+    case = case.model_copy(update=dict(output=case.output.model_copy(update=dict(plots=False))))
+    dlm = run_dlm_case(case, base, tmp_path, mach=[mach], verbose=False)[0]
+    r = boundary[0][mach]
+    assert dlm.status == "ok", dlm.message
+    assert r["fsi"] == pytest.approx(dlm.fsi, rel=0.025), (r["fsi"], dlm.fsi)
+    assert r["freq_ratio"] == pytest.approx(dlm.freq_ratio, rel=0.04), (r["freq_ratio"], dlm.freq_ratio)
+
+
 SUPERSONIC = {1.072: (0.4512, 0.5080), 1.141: (0.5953, 0.6731)}     # documented FSI, frequency ratio
 
 
