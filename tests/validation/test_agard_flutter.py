@@ -51,8 +51,9 @@ def boundary(tmp_path_factory):
 
 
 # Observed on the default 36 x 18 grid (README): FSI -0.3/+1.3/-2.0/+3.9/+0.8 %, frequency ratio
-# +7.3/+10.4/-0.2/-2.0/+0.2 %. M = 0.678 misses the frequency bound by 0.4 % (10.0 % on 48 x 24):
-# a known miss kept visible, strict so that a fix is noticed.
+# +7.3/+10.4/-0.2/-2.0/+0.2 %. M = 0.678 misses the frequency bound by 0.4 % (9.6-10.7 % on finer
+# grids and steps; the doublet lattice on the same structure gives +12.9 %, see README): a known
+# miss kept visible, strict so that a fix is noticed.
 MISS_0678 = pytest.mark.xfail(strict=True, reason="frequency ratio +10.4 % on 36 x 18 cells (bound 10 %)")
 
 
