@@ -82,7 +82,7 @@ def plot_boundary(points, path: Path, experiment=None, label: str = "aerotsd (TS
     failed = [p.mach for p in points if p.status != "ok"]
     for k, mf in enumerate(failed):
         for ax in (a1, a2):
-            ax.axvline(mf, color="C3", ls=":", lw=1, label="failed point" if k == 0 else None)
+            ax.axvline(mf, color="C3", ls=":", lw=1, label="no result (CSV message)" if k == 0 else None)
     a1.set_ylabel(r"flutter speed index $V / (b_s \omega_\alpha \sqrt{\mu})$")
     a2.set_ylabel(r"frequency ratio $\omega_f / \omega_\alpha$")
     a2.set_xlabel("Mach number")
