@@ -6,6 +6,7 @@ flutter point of the AGARD 445.6 case; prints JSON.
 
 import argparse
 import json
+import tempfile
 import time
 from pathlib import Path
 
@@ -36,8 +37,6 @@ def main(n_span: int, n_chord: int, mach: float) -> dict:
     dlm = case.flutter.dlm.model_copy(update=dict(n_span=n_span, n_chord=n_chord))
     case = case.model_copy(update=dict(flutter=case.flutter.model_copy(update=dict(dlm=dlm)),
                                        output=case.output.model_copy(update=dict(plots=False))))
-    import tempfile
-
     with tempfile.TemporaryDirectory() as d:
         t0 = time.perf_counter()
         p = run_dlm_case(case, base, d, mach=[mach], verbose=False)[0]

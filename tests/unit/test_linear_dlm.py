@@ -127,3 +127,17 @@ def test_aic_rejects_supersonic_mach():
     lat = BoxLattice.from_planform(agard445_planform(), 2, 2)
     with pytest.raises(ValueError, match="mach"):
         lat.aic(1.07, 0.5)
+
+
+def test_modes_outside_the_planform_are_an_error():
+    """Nodes in millimetres on a lattice in metres: the spline would extrapolate, so the same
+    ModalDataError as the TSD coupling names node_xyz."""
+    from dataclasses import replace
+
+    from aerotsd.structure.errors import ModalDataError
+
+    model = _two_mode_model()
+    model = replace(model, node_xyz=model.node_xyz * 1000.0)
+    lat = BoxLattice.from_planform(_rect(2.0), 4, 4)
+    with pytest.raises(ModalDataError, match="node_xyz"):
+        modal_boxes(model, lat)

@@ -55,6 +55,21 @@ def _unique_nodes(xy: np.ndarray, w: np.ndarray, tol: float):
     return xym, wm
 
 
+def check_nodes_on_planform(xs, ys, x_le_of, chord_of, semispan: float, node_ids, max_outside: float) -> None:
+    """Structural nodes (xs, ys, in root chords) must lie within ``max_outside`` of the planform
+    (leading edge x_le_of(y), chord chord_of(y), root at y = 0): else the spline would extrapolate."""
+    yc = np.clip(ys, 0.0, semispan)
+    dx = np.maximum(x_le_of(yc) - xs, xs - (x_le_of(yc) + chord_of(yc)))
+    dist = np.maximum(np.maximum(dx, 0.0), np.maximum(np.maximum(-ys, ys - semispan), 0.0))
+    far = np.nonzero(dist > max_outside)[0]
+    if far.size:
+        ids = np.asarray(node_ids)[far[:5]].tolist()
+        raise ModalDataError(
+            "node_xyz", f"{far.size} structural node(s) lie more than {max_outside} root chords outside "
+            f"the planform (e.g. node ids {ids}, up to {dist.max():.2f} c_r): the spline would extrapolate; "
+            "check units and the planform origin")
+
+
 def spline_modes(model, grid: ShearedGrid, c_ref: float, x0: float = 0.0, *, surface=None,
                  component: str = "T3", smoothing: float = 0.0, max_outside: float = 0.1,
                  merge_tol: float = 5e-3) -> SplinedModes:
@@ -69,20 +84,9 @@ def spline_modes(model, grid: ShearedGrid, c_ref: float, x0: float = 0.0, *, sur
     w = m.component(component).T                              # [n_nodes, n_modes]
     xs = (xyz[:, 0] - x0) / c_ref
     ys = xyz[:, 1] / c_ref
-    # structural nodes must lie on (or near) the planform
-    s = grid.semispan
     a_of = lambda y: np.interp(y, grid.y_f, grid.a_f)
     b_of = lambda y: np.interp(y, grid.y_f, grid.b_f)
-    yc = np.clip(ys, 0.0, s)
-    dx = np.maximum(a_of(yc) - xs, xs - (a_of(yc) + b_of(yc)))
-    dist = np.maximum(np.maximum(dx, 0.0), np.maximum(np.maximum(-ys, ys - s), 0.0))
-    far = np.nonzero(dist > max_outside)[0]
-    if far.size:
-        ids = m.node_ids[far[:5]].tolist()
-        raise ModalDataError(
-            "node_xyz", f"{far.size} structural node(s) lie more than {max_outside} root chords outside "
-            f"the planform (e.g. node ids {ids}, up to {dist.max():.2f} c_r): the spline would extrapolate; "
-            "check units and the planform origin")
+    check_nodes_on_planform(xs, ys, a_of, b_of, grid.semispan, m.node_ids, max_outside)
     pts, wm = _unique_nodes(np.column_stack([xs, ys]), w, merge_tol)
 
     js = np.arange(grid.j_tip)

@@ -153,11 +153,8 @@ def solve_point(case, base_dir, point, model, *, threads: int | None = None, ver
                           b_s=f.b_s, omega_alpha=f.omega_alpha, structural_g=s.structural_g, log=log,
                           replay=replay, on_sample=on_sample)
     except Exception as exc:   # noqa: BLE001 -- one failed point must not stop the others
-        samples = getattr(exc, "samples", [])
-        fp = FlutterPoint(mach=point.mach, density=point.density, mass_ratio=point.mass_ratio,
-                          flutter_speed_m_s=math.nan, flutter_frequency_hz=math.nan, fsi=math.nan,
-                          freq_ratio=math.nan, samples=samples, status="failed",
-                          message=f"{type(exc).__name__}: {exc}", structural_g=s.structural_g)
+        fp = FlutterPoint.failed(point, f"{type(exc).__name__}: {exc}", samples=getattr(exc, "samples", []),
+                                 structural_g=s.structural_g)
         if log:
             log(f"M {point.mach:.3f}: FAILED: {fp.message}")
     fp.wall_time_s = _time.perf_counter() - t0
@@ -247,10 +244,7 @@ def _collect(points, futures) -> list[FlutterPoint]:
         try:
             results.append(fu.result())
         except Exception as exc:   # noqa: BLE001
-            results.append(FlutterPoint(mach=p.mach, density=p.density, mass_ratio=p.mass_ratio,
-                                        flutter_speed_m_s=math.nan, flutter_frequency_hz=math.nan, fsi=math.nan,
-                                        freq_ratio=math.nan, status="failed",
-                                        message=f"worker failed: {type(exc).__name__}: {exc}"))
+            results.append(FlutterPoint.failed(p, f"worker failed: {type(exc).__name__}: {exc}"))
     return results
 
 

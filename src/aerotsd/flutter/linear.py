@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .search import FlutterPoint, flutter_speed_index, load_experiment
+from .search import FlutterPoint, flutter_speed_index, frequency_ratio, load_experiment
 
 __all__ = ["run_dlm_case", "dlm_point"]
 
@@ -38,28 +38,25 @@ def dlm_point(case, point, model, lattice, boxes) -> tuple[FlutterPoint, dict]:
 
     f, d = case.flutter, case.flutter.dlm
     t0 = _time.perf_counter()
-    nan = math.nan
-    base = dict(mach=point.mach, density=point.density, mass_ratio=point.mass_ratio,
-                structural_g=case.structure.structural_g)
+    g = case.structure.structural_g
     method = f"doublet lattice, k method ({d.n_span} x {d.n_chord} boxes)"
     if point.mach >= 1.0:
-        return FlutterPoint(**base, flutter_speed_m_s=nan, flutter_frequency_hz=nan, fsi=nan, freq_ratio=nan,
-                            status="failed", message=f"{method}: subsonic only (M < 1)"), {}
+        return FlutterPoint.failed(point, f"{method}: subsonic only (M < 1)", structural_g=g), {}
     try:
         res = k_method(lattice, boxes, model, point.mach, point.density, f.b_s,
                        k_values=np.geomspace(d.k_max, d.k_min, d.n_k))
     except Exception as exc:   # noqa: BLE001 -- one failed point must not stop the others
-        return FlutterPoint(**base, flutter_speed_m_s=nan, flutter_frequency_hz=nan, fsi=nan, freq_ratio=nan,
-                            status="failed", message=f"{method}: {type(exc).__name__}: {exc}"), {}
+        return FlutterPoint.failed(point, f"{method}: {type(exc).__name__}: {exc}", structural_g=g), {}
     if not math.isfinite(res.speed):
-        fp = FlutterPoint(**base, flutter_speed_m_s=nan, flutter_frequency_hz=nan, fsi=nan, freq_ratio=nan,
-                          status="failed", message=f"{method}: no branch crosses g = 0 for k in "
-                                                   f"[{d.k_min}, {d.k_max}]")
+        fp = FlutterPoint.failed(point, f"{method}: no branch crosses g = 0 for k in [{d.k_min}, {d.k_max}]",
+                                 structural_g=g)
     else:
         fsi = (float(flutter_speed_index(res.speed, point.mass_ratio, f.b_s, f.omega_alpha))
-               if point.mass_ratio else nan)
-        fp = FlutterPoint(**base, flutter_speed_m_s=res.speed, flutter_frequency_hz=res.frequency_hz, fsi=fsi,
-                          freq_ratio=2.0 * math.pi * res.frequency_hz / f.omega_alpha, message=method)
+               if point.mass_ratio else math.nan)
+        fp = FlutterPoint(mach=point.mach, density=point.density, mass_ratio=point.mass_ratio,
+                          flutter_speed_m_s=res.speed, flutter_frequency_hz=res.frequency_hz, fsi=fsi,
+                          freq_ratio=float(frequency_ratio(res.frequency_hz, f.omega_alpha)), message=method,
+                          structural_g=g)
     fp.wall_time_s = _time.perf_counter() - t0
     return fp, res.table
 

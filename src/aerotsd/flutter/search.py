@@ -147,6 +147,14 @@ class FlutterPoint:
     wall_time_s: float = 0.0
     steady_wall_time_s: float = 0.0
 
+    @classmethod
+    def failed(cls, point, message: str, *, samples=(), structural_g: float = 0.0) -> "FlutterPoint":
+        """The failed point of a flutter point spec (mach, density, mass_ratio): NaN results, the reason."""
+        nan = math.nan
+        return cls(mach=point.mach, density=point.density, mass_ratio=point.mass_ratio, flutter_speed_m_s=nan,
+                   flutter_frequency_hz=nan, fsi=nan, freq_ratio=nan, samples=list(samples), status="failed",
+                   message=message, structural_g=structural_g)
+
 
 # ---- identification -----------------------------------------------------------------------------
 

@@ -35,6 +35,7 @@ class BoxLattice:
     B: np.ndarray      # [n, 2] outboard end
     dx: np.ndarray     # [n] box chord at mid-span
     area: np.ndarray   # [n]
+    planform: object = None   # the Planform the boxes were made on (node checks, root chord)
     n_gl: int = 64     # Gauss-Legendre points of the kernel integral I1 (AIC to 1e-4, lift to 6e-4)
 
     @classmethod
@@ -59,7 +60,7 @@ class BoxLattice:
                    B=np.column_stack([xat(f + 0.25 * df, yb[s]), yb[s]]),
                    dx=df * planform.chord_at(ym[s]),
                    area=0.5 * df * (planform.chord_at(ya[s]) + planform.chord_at(yb[s])) * (yb[s] - ya[s]),
-                   n_gl=int(n_gl))
+                   planform=planform, n_gl=int(n_gl))
 
     @property
     def n(self) -> int:
@@ -90,22 +91,29 @@ class ModalBoxes:
     hf: np.ndarray      # [n, m]
 
 
-def modal_boxes(model, lattice: BoxLattice, *, component: str = "T3", merge_tol: float = 2.8e-3,
-                step: float = 1e-4) -> ModalBoxes:
-    """Spline the (SI) modes of ``model`` to the boxes (infinite plate spline; slopes by central
-    differences of the spline, ``step`` in metres). Nodes closer than ``merge_tol`` are merged."""
-    from ..aeroelastic.coupling import _unique_nodes
+def modal_boxes(model, lattice: BoxLattice, *, component: str = "T3", max_outside: float = 0.1,
+                merge_tol: float = 5e-3, step: float = 1e-4) -> ModalBoxes:
+    """Spline the (SI) modes of ``model`` to the boxes with the infinite plate spline, as
+    :func:`~aerotsd.aeroelastic.coupling.spline_modes` does for the TSD grid (same node checks and
+    merging; ``max_outside``, ``merge_tol`` and the central-difference ``step`` of the slopes in
+    root chords). The lattice must be in metres."""
+    from ..aeroelastic.coupling import _unique_nodes, check_nodes_on_planform
     from ..interp.plate_spline import InfinitePlateSpline
 
     m = model.to_si()
-    pts, wm = _unique_nodes(m.node_xyz[:, :2], m.component(component).T, merge_tol)
-    n = lattice.n
+    pf = lattice.planform
+    c = float(pf.chord[0])
+    xs, ys = m.node_xyz[:, 0] / c, m.node_xyz[:, 1] / c
+    check_nodes_on_planform(xs, ys, lambda y: pf.x_le_at(y * c) / c, lambda y: pf.chord_at(y * c) / c,
+                            pf.semispan / c, m.node_ids, max_outside)
+    pts, wm = _unique_nodes(m.node_xyz[:, :2], m.component(component).T, merge_tol * c)
+    n, h = lattice.n, step * c
     P, F = lattice.P, lattice.F
-    tx = np.concatenate([P[:, 0] - step, P[:, 0] + step, P[:, 0], F[:, 0]])
+    tx = np.concatenate([P[:, 0] - h, P[:, 0] + h, P[:, 0], F[:, 0]])
     ty = np.concatenate([P[:, 1], P[:, 1], P[:, 1], F[:, 1]])
     ips = InfinitePlateSpline(pts[:, 0], pts[:, 1], tx, ty)
     v = np.stack([np.asarray(ips(wm[:, r])[0]) for r in range(m.n_modes)], axis=1)
-    return ModalBoxes(h=v[2 * n:3 * n], dhdx=(v[n:2 * n] - v[:n]) / (2.0 * step), hf=v[3 * n:])
+    return ModalBoxes(h=v[2 * n:3 * n], dhdx=(v[n:2 * n] - v[:n]) / (2.0 * h), hf=v[3 * n:])
 
 
 def aero_matrix(lattice: BoxLattice, boxes: ModalBoxes, mach: float, k: float, b_ref: float) -> np.ndarray:
