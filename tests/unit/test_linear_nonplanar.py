@@ -1,0 +1,230 @@
+"""Non-planar steady lattice (aerotsd.linear.nonplanar): the compiled kernel against its NumPy twin,
+the planar limit against the planar doublet lattice and the vortex-lattice reference, rotation
+to a fin in sideslip, the symmetries of a full-span tail, the end-plate limit (reflection
+principle), convergence with box count, and bad input.
+
+Observed values are quoted next to each tolerance.
+"""
+
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from aerotsd.geometry.planform import Planform, agard445_planform
+from aerotsd.linear import BoxLattice
+from aerotsd.linear import nonplanar_reference as R
+from aerotsd.linear.nonplanar import NonplanarLattice, Panel, panels_from_dicts
+
+TAIL = Path(__file__).resolve().parents[2] / "examples" / "tail_lattice" / "tail_panels.yaml"
+
+
+def _tail(scale=1.0):
+    """The example tail's panels (box counts times ``scale``, at least 1) and its groups."""
+    data = yaml.safe_load(TAIL.read_text())
+    panels = [replace(p, n_span=max(1, round(p.n_span * scale)), n_chord=max(1, round(p.n_chord * scale)))
+              for p in panels_from_dicts(data["panels"])]
+    return panels, data
+
+
+def _wing(pf, n_span, n_chord, rotate=False, **kw):
+    """Full-span wing of planform ``pf`` as a right and a left panel (root at y = 0), or rotated
+    by +90 deg about x (right -> up, left -> down: a fin and its mirror)."""
+    yt = pf.semispan
+    cr, ct, xt = float(pf.chord_at(0.0)), float(pf.chord_at(yt)), float(pf.x_le_at(yt))
+    tips = ((xt, 0.0, yt), (xt, 0.0, -yt)) if rotate else ((xt, yt, 0.0), (xt, -yt, 0.0))
+    return [Panel(nm, (0.0, 0.0, 0.0), cr, tip, ct, n_span, n_chord, **kw) for nm, tip in zip(("a", "b"), tips)]
+
+
+RECT6 = Planform(y=np.array([0.0, 3.0]), x_le=np.array([0.0, 0.0]), chord=np.array([1.0, 1.0]))
+
+
+@pytest.mark.parametrize("mach", [0.0, 0.5])
+def test_compiled_aic_matches_numpy_twin(mach):
+    """The example tail at half its box counts (98 boxes, six panels of three orientations, shared
+    edges and a T-junction): numba kernel against the NumPy twin to 1e-12 relative (observed 2e-17)."""
+    lat = NonplanarLattice.from_panels(_tail(0.5)[0])
+    D = lat.aic(mach)
+    Dr = R.aic(lat.P, lat.A, lat.B, lat.N, lat.dx, mach)
+    err = np.max(np.abs(D - Dr)) / np.max(np.abs(Dr))
+    print(f"n = {lat.n}, relative difference {err:.2e}")
+    assert err < 1e-12
+
+
+@pytest.mark.parametrize("planform", [RECT6, agard445_planform()], ids=["rect_AR6", "agard445"])
+def test_planar_wing_is_the_planar_doublet_lattice_at_k0(planform):
+    """A full-span planar wing (right and left panels, no symmetry plane) against the planar DLM
+    (half wing with its image, omega = 0) on the same 24 x 10 boxes at M = 0.5: the right panel's
+    dCp equal to 1e-10 relative (the same horseshoes summed in another order; observed 4e-15), and
+    the rectangle of aspect ratio 6 within 3 % of the vortex-lattice 4.63 per rad of the planar
+    test (observed 4.695, +1.4 %: the first-order discretisation error, test_convergence...)."""
+    panels = _wing(planform, 24, 10)
+    d = NonplanarLattice.from_panels(panels).derivatives(0.5)["alpha"]
+    bl = BoxLattice.from_planform(planform, 24, 10)
+    ref = np.real(bl.pressures(0.5, 0.0, -np.ones((bl.n, 1)))[:, 0])
+    right = d.lattice.index("a")
+    err = np.max(np.abs(d.dcp[right] - ref)) / np.max(np.abs(ref))
+    cla = d.force()[2] / d.lattice.area.sum()
+    print(f"CL_alpha {cla:.4f}, planar DLM {np.sum(ref * bl.area) / np.sum(bl.area):.4f}, dCp diff {err:.1e}")
+    assert err < 1e-10
+    # the left panel (normal -z) carries the mirror load: dCp of opposite sign on its own normal
+    assert np.allclose(d.dcp[d.lattice.index("b")], -d.dcp[right], rtol=0, atol=1e-12 * np.abs(ref).max())
+    if planform is RECT6:
+        assert cla == pytest.approx(4.63, rel=0.03)
+
+
+def test_fin_in_sideslip_is_the_rotated_wing():
+    """The AGARD 445.6 planform (swept, tapered) as a full-span wing at alpha and the same panels
+    rotated by +90 deg about x (a fin and its mirror, normals -y / +y) at the same sideslip: the
+    normalwash is the same (-sin beta on the upper fin), so dCp equal and the force and moment
+    vectors rotated (y -> z, z -> -y), to 1e-12 relative (observed ~1e-15)."""
+    pf = agard445_planform()
+    a = 0.03
+    wing = NonplanarLattice.from_panels(_wing(pf, 10, 6)).steady(0.678, alpha=a)
+    fin = NonplanarLattice.from_panels(_wing(pf, 10, 6, rotate=True)).steady(0.678, beta=a)
+    Rx = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])    # +90 deg about x
+    scale = np.abs(wing.force()).max()
+    print("wing force", wing.force(), "fin force", fin.force())
+    assert np.allclose(fin.dcp, wing.dcp, rtol=0, atol=1e-12 * np.abs(wing.dcp).max())
+    assert np.allclose(fin.force("a"), Rx @ wing.force("a"), rtol=0, atol=1e-12 * scale)
+    p = (0.3, 0.0, 0.0)
+    assert np.allclose(fin.moment(p, "a"), Rx @ wing.moment(p, "a"), rtol=0, atol=1e-12 * scale)
+    assert fin.force()[1] < 0.0          # beta > 0 (wind from the right) pushes the fin to -y
+
+
+def test_symmetric_tail_mirrors_and_has_no_side_force_at_zero_sideslip():
+    """The example tail (symmetric about the x-z plane) at alpha = 2 deg, beta = 0: side force,
+    rolling and yawing moments zero to 1e-12 of the lift (observed ~1e-16), the fin and the
+    vertical plate unloaded, left and right tails' forces and box loads mirror images (the left
+    panels' normals are -z: dCp opposite). At beta = 2 deg, alpha = 0: the tails' lifts
+    antisymmetric (total lift zero to 1e-12), the fin side force negative."""
+    panels, g = _tail(0.75)
+    lat = NonplanarLattice.from_panels(panels)
+    s = lat.steady(0.5, alpha=np.radians(2.0))
+    L = s.force()[2]
+    print("lift / q", L, "side force", s.force()[1], "roll", s.moment()[0])
+    assert abs(s.force()[1]) < 1e-12 * L and abs(s.moment()[0]) < 1e-12 * L and abs(s.moment()[2]) < 1e-12 * L
+    vert = lat.index(["fin", "plate_vertical"])
+    assert np.max(np.abs(s.dcp[vert])) < 1e-12 * np.max(np.abs(s.dcp))
+    for a, b in (("ht_right", "ht_left"), ("plate_right", "plate_left")):
+        fa, fb = s.force(a), s.force(b)
+        assert np.allclose(fa, fb, rtol=1e-12, atol=1e-14 * L)
+        assert np.allclose(s.dcp[lat.index(b)], -s.dcp[lat.index(a)], rtol=1e-11, atol=1e-14)
+    t = lat.steady(0.5, beta=np.radians(2.0))
+    print("beta: tail lifts", t.force("ht_right")[2], t.force("ht_left")[2], "fin side force", t.force("fin")[1])
+    assert abs(t.force()[2]) < 1e-12 * abs(t.force("ht_right")[2])
+    assert t.force("ht_right")[2] == pytest.approx(-t.force("ht_left")[2], rel=1e-10)
+    assert t.force("fin")[1] < 0.0
+
+
+def test_end_plate_limit_is_the_reflected_fin():
+    """Reflection principle (the method of images; e.g. Katz & Plotkin, Low-Speed Aerodynamics,
+    2nd ed., Cambridge 2001, ground effect and wall interference by images): a fin standing on
+    an infinite impermeable plane carries the load of the wing of twice its span, so the
+    end-plate effect of a growing horizontal plate must tend to it. Rectangular fin, span 1,
+    chord 1, 8 x 6 boxes, M = 0.5, on a plate of width W (x from -W/4 to 1 + W/4) with boxes of
+    the fin's size: the side force's shortfall against the mirrored fin (same boxes) falls with
+    W, observed 5.4 / 2.1 / 1.0 % at W = 2 / 4 / 8 (bound 1.5 % at W = 8: the plate's
+    truncation, about 1 / W); the isolated fin carries 61 % of the mirrored one."""
+    ns, nc = 8, 6
+    up = Panel("fin", (0.0, 0.0, 0.0), 1.0, (0.0, 0.0, 1.0), 1.0, ns, nc)
+    down = Panel("image", (0.0, 0.0, 0.0), 1.0, (0.0, 0.0, -1.0), 1.0, ns, nc)
+    ref = NonplanarLattice.from_panels([up, down]).derivatives(0.5)["beta"].force("fin")[1]
+    iso = NonplanarLattice.from_panels([up]).derivatives(0.5)["beta"].force("fin")[1]
+    short = []
+    for W in (2, 4, 8):
+        L = W // 4 if W >= 4 else 1
+        c = 1.0 + 2.0 * L
+        plate = [Panel(nm, (-L, 0.0, 0.0), c, (-L, sgn * W / 2, 0.0), c, ns * W // 2, int(nc * c))
+                 for nm, sgn in (("right", 1.0), ("left", -1.0))]
+        f = NonplanarLattice.from_panels([up] + plate).derivatives(0.5)["beta"].force("fin")[1]
+        short.append(1.0 - f / ref)
+    print(f"mirrored {ref:.4f}, isolated {iso:.4f}; shortfall at W = 2, 4, 8: {np.round(short, 4)}")
+    assert iso / ref == pytest.approx(0.61, abs=0.02)
+    assert short[0] > short[1] > short[2] > 0.0
+    assert short[2] < 0.015
+
+
+def test_lift_slope_converges_at_first_order():
+    """Rectangular wing of aspect ratio 6 at M = 0.5, boxes 6 x 2, 12 x 4, 24 x 8, 48 x 16 per
+    side: the observed order of CL_alpha is first (the lattice's error is set by the edge
+    singularities of the loading), observed 0.87 then 0.94; bound 0.85-1.15 on the finest pair.
+    The Richardson value from the two finest is within 0.5 % of the vortex-lattice 4.63
+    (observed 4.629)."""
+    cl = []
+    for ns, nc in ((6, 2), (12, 4), (24, 8), (48, 16)):
+        d = NonplanarLattice.from_panels(_wing(RECT6, ns, nc)).derivatives(0.5)["alpha"]
+        cl.append(d.force()[2] / d.lattice.area.sum())
+    cl = np.array(cl)
+    dd = np.diff(cl)
+    p = np.log2(dd[:-1] / dd[1:])
+    rich = cl[-1] + dd[-1] / (2.0 ** p[-1] - 1.0)
+    print(f"CL_alpha {np.round(cl, 4)}, orders {np.round(p, 3)}, Richardson {rich:.4f}")
+    assert 0.85 < p[-1] < 1.15
+    assert rich == pytest.approx(4.63, rel=0.005)
+
+
+def test_rotated_all_moving_wing_is_angle_of_attack_and_hinge_moment():
+    """Rotating every panel of a wing by delta about +y (nose up) is the same normalwash as
+    alpha = delta (to round-off); the hinge moment about the y axis through the centre of
+    pressure vanishes and about another axis is the lift times the arm."""
+    lat = NonplanarLattice.from_panels(_wing(agard445_planform(), 8, 5))
+    dl = 0.02
+    w = lat.rotation_normalwash(["a", "b"], (0.0, 1.0, 0.0), dl)
+    assert np.allclose(w, lat.freestream_normalwash(dl, 0.0), rtol=0, atol=dl**3 / 5.0)   # sin(delta) - delta
+    s = lat.steady(0.5, extra=w)
+    L = s.force()[2]
+    xcp = -s.moment((0.0, 0.0, 0.0))[1] / L
+    assert abs(s.hinge_moment((xcp, 0.0, 0.0), (0.0, 1.0, 0.0), ["a", "b"])) < 1e-12 * L
+    assert s.hinge_moment((xcp + 0.1, 0.0, 0.0), (0.0, 1.0, 0.0), ["a", "b"]) == pytest.approx(0.1 * L, rel=1e-12)
+
+
+def test_example_tail_geometry_and_continuous_lattice():
+    """The example's panels have the seed's parameters (aspect ratios as defined in the YAML,
+    taper, leading-edge sweeps, fin root 0.33 ahead) to 1e-6, and every shared edge (tail root /
+    plate edge, plate halves on y = 0, vertical plate top / fin root) has coinciding box edges."""
+    panels, g = _tail()
+    by = {p.name: p for p in panels}
+    ht, fin = by["ht_right"], by["fin"]
+    s_ht = 2 * ht.area
+    b_ht = 2 * ht.span_length
+    assert b_ht**2 / s_ht == pytest.approx(2.42, rel=1e-6)
+    assert fin.span_length**2 / fin.area == pytest.approx(2.63, rel=1e-6)
+    assert ht.tip_chord / ht.root_chord == pytest.approx(0.20) and fin.tip_chord / fin.root_chord == pytest.approx(0.30)
+    assert np.degrees(np.arctan2(ht.tip_le[0] - ht.root_le[0], ht.span_length)) == pytest.approx(45.0, abs=1e-4)
+    assert np.degrees(np.arctan2(fin.tip_le[0] - fin.root_le[0], fin.span_length)) == pytest.approx(43.0, abs=1e-4)
+    assert fin.root_chord == pytest.approx(1.2 * ht.root_chord) and fin.root_le[0] == pytest.approx(ht.root_le[0] - 0.33)
+    np.testing.assert_allclose(by["ht_left"].normal, [0, 0, -1]) and np.testing.assert_allclose(fin.normal, [0, -1, 0])
+    edges = NonplanarLattice.from_panels(panels).shared_edges()
+    pairs = {frozenset((a, b)) for a, _, b, _, _ in edges}
+    assert pairs == {frozenset(p) for p in (("ht_right", "plate_right"), ("ht_left", "plate_left"),
+                                            ("plate_right", "plate_left"), ("plate_vertical", "fin"))}
+    assert max(m for *_, m in edges) < 1e-12
+
+
+@pytest.mark.parametrize("kw, field", [
+    (dict(root_chord=0.0), "root_chord"), (dict(tip_chord=np.nan), "tip_chord"),
+    (dict(n_span=0), "n_span"), (dict(n_chord=2.5), "n_chord"),
+    (dict(tip_le=(1.0, 0.0)), "tip_le"), (dict(tip_le=(1.0, 0.0, 0.0)), "root_le and tip_le"),
+    (dict(span_spacing="log"), "span_spacing"), (dict(chord_spacing=[0.0, 0.7, 0.5, 1.0]), "chord_spacing")])
+def test_bad_panel_is_a_clear_error(kw, field):
+    base = dict(name="p", root_le=(0.0, 0.0, 0.0), root_chord=1.0, tip_le=(0.5, 2.0, 0.0), tip_chord=0.5,
+                n_span=4, n_chord=3)
+    with pytest.raises(ValueError, match=field):
+        Panel(**{**base, **kw})
+
+
+def test_bad_lattice_input_is_a_clear_error():
+    lat = NonplanarLattice.from_panels(_wing(RECT6, 2, 2))
+    with pytest.raises(ValueError, match="mach"):
+        lat.aic(1.2)
+    with pytest.raises(ValueError, match="'fin'"):
+        lat.steady(0.5, 0.1).force("fin")
+    with pytest.raises(ValueError, match="extra"):
+        lat.steady(0.5, extra=np.zeros(3))
+    with pytest.raises(ValueError, match="names must be unique"):
+        NonplanarLattice.from_panels([_wing(RECT6, 2, 2)[0]] * 2)
+    with pytest.raises(ValueError, match=r"panels\[0\]: unknown field"):
+        panels_from_dicts([dict(name="x", root_le=[0, 0, 0], root_chord=1, tip_le=[0, 1, 0], tip_chord=1, span=3)])
