@@ -228,3 +228,122 @@ def test_bad_lattice_input_is_a_clear_error():
         NonplanarLattice.from_panels([_wing(RECT6, 2, 2)[0]] * 2)
     with pytest.raises(ValueError, match=r"panels\[0\]: unknown field"):
         panels_from_dicts([dict(name="x", root_le=[0, 0, 0], root_chord=1, tip_le=[0, 1, 0], tip_chord=1, span=3)])
+
+
+# --- oscillatory kernel (k > 0) ------------------------------------------------------------------
+
+def _t_tail(n=3):
+    """Small T-tail: swept tapered fin, a horizontal tail on its tip (non-coplanar pairs of every kind)."""
+    return [Panel("fin", (0.0, 0.0, 0.0), 1.0, (0.3, 0.0, 1.0), 0.7, n, n),
+            Panel("hr", (0.2, 0.0, 1.0), 0.7, (0.5, 0.8, 1.0), 0.5, n, n),
+            Panel("hl", (0.2, 0.0, 1.0), 0.7, (0.5, -0.8, 1.0), 0.5, n, n)]
+
+
+@pytest.mark.filterwarnings("ignore::RuntimeWarning")    # the twin evaluates both branches of np.where
+def test_compiled_oscillatory_aic_matches_numpy_twin():
+    """The example tail at half its counts (104 boxes), M = 0.5, omega / U = 0.6: the compiled
+    increment against the NumPy twin to 1e-12 relative (observed 5e-16)."""
+    lat = NonplanarLattice.from_panels(_tail(0.5)[0])
+    D = lat.aic_oscillatory(0.5, 0.6)
+    Dr = lat.aic(0.5) + R.aic_increment(lat.P, lat.A, lat.B, lat.N, lat.dx, 0.5, 0.6,
+                                        *np.polynomial.legendre.leggauss(64))
+    err = np.max(np.abs(D - Dr)) / np.max(np.abs(Dr))
+    print(f"relative difference {err:.1e}")
+    assert err < 1e-12
+
+
+def test_oscillatory_planar_limit_is_the_planar_doublet_lattice():
+    """AGARD 445.6 full span (right and left panels), 6 x 4 boxes, M = 0.678, omega / U = 0.8,
+    pitch about x = 0.3 (normalwash along each panel's normal): the right panel's dCp equal to the
+    planar DLM's (half wing with image) to 1e-12 relative (observed 2e-15): the coplanar pairs take
+    the planar method's parabolic finite-part integral."""
+    pf = agard445_planform()
+    lat = NonplanarLattice.from_panels(_wing(pf, 6, 4))
+    bl = BoxLattice.from_planform(pf, 6, 4)
+    om = 0.8
+    w = lat.N[:, 2] * (-1.0 - 1j * om * (lat.P[:, 0] - 0.3))
+    dcp = lat.pressures(0.678, om, w)
+    ref = bl.pressures(0.678, om, (-1.0 - 1j * om * (bl.P[:, 0] - 0.3))[:, None])[:, 0]
+    err = np.max(np.abs(dcp[lat.index("a")] - ref)) / np.max(np.abs(ref))
+    print(f"relative difference {err:.1e}")
+    assert err < 1e-12
+
+
+def test_oscillatory_fin_is_the_rotated_wing():
+    """The AGARD planform as a wing and rotated by +90 deg about x (a fin and its mirror), the same
+    pitching normalwash along the normals, M = 0.678, omega / U = 0.8: dCp equal to 1e-12 of its
+    largest value (observed ~1e-15)."""
+    pf = agard445_planform()
+    out = []
+    for rot in (False, True):
+        lat = NonplanarLattice.from_panels(_wing(pf, 6, 4, rotate=rot))
+        sgn = np.where(lat.panel_of == 0, 1.0, -1.0)
+        out.append(lat.pressures(0.678, 0.8, sgn * (-1.0 - 0.8j * (lat.P[:, 0] - 0.3))))
+    assert np.max(np.abs(out[0] - out[1])) < 1e-12 * np.max(np.abs(out[0]))
+
+
+@pytest.mark.filterwarnings("ignore::scipy.integrate.IntegrationWarning")
+@pytest.mark.parametrize("om", [0.0, 0.8])
+def test_nonplanar_line_integrals_against_quadrature(om):
+    """Small T-tail (27 boxes), M = 0.6: the non-coplanar entries of every fourth row (fin and
+    both tails receiving) against adaptive quadrature of
+    the exact kernel along the doublet line. om = 0: the steady kernel (K10 T1 + K20 T2) / r1^2
+    integrates to the Biot-Savart horseshoe D0 (this fixes the signs and the K20 form), to 1e-9
+    of the largest entry (observed 1e-13). om = 0.8: the parabolic / quartic approximation of the
+    increment within 1e-4 of the largest increment (observed 3e-6: 3 x 3 boxes per panel)."""
+    from scipy.integrate import quad
+
+    M = 0.6
+    gl = np.polynomial.legendre.leggauss(64)
+    lat = NonplanarLattice.from_panels(_t_tail())
+    P, A, B, N, dx = lat.P, lat.A, lat.B, lat.N, lat.dx
+    D = lat.aic(M) if om == 0.0 else lat.aic_oscillatory(M, om) - lat.aic(M)
+    b2 = 1.0 - M * M
+    worst = 0.0
+    for i in range(0, lat.n, 4):
+        for j in range(lat.n):
+            mid = 0.5 * (A[j] + B[j])
+            sv = B[j] - A[j]
+            sv[0] = 0.0
+            L = np.linalg.norm(sv)
+            sh, e, tl = sv / L, 0.5 * L, (B[j, 0] - A[j, 0]) / L
+            d = P[i] - mid
+            yb, zb, a, b = d @ sh, d @ N[j], d @ N[i], sh @ N[i]
+            if abs(zb) <= 1e-9 * e:
+                continue
+
+            def f(eta):
+                x0 = d[0] - eta * tl
+                r1 = np.sqrt((yb - eta) ** 2 + zb**2)
+                if om == 0.0:
+                    Rr = np.sqrt(x0**2 + b2 * r1**2)
+                    p1, p2 = -(1.0 + x0 / Rr), 2.0 + (x0 / Rr) * (2.0 + b2 * r1**2 / Rr**2)
+                else:
+                    p1, p2 = (v[0] for v in R.kernel_increments(np.array([x0]), np.array([r1]), M, om, *gl))
+                return (p1 * (N[i] @ N[j]) + p2 * zb * (a - b * eta) / r1**2) / r1**2
+
+            re = quad(lambda t: np.real(f(t)), -e, e, limit=200, epsabs=1e-13)[0]
+            im = quad(lambda t: np.imag(f(t)), -e, e, limit=200, epsabs=1e-13)[0] if om else 0.0
+            worst = max(worst, abs(D[i, j] + dx[j] / (8.0 * np.pi) * (re + 1j * im)))
+    worst /= np.max(np.abs(D))
+    print(f"largest difference / largest entry {worst:.1e}")
+    assert worst < (1e-9 if om == 0.0 else 1e-4)
+
+
+def test_oscillatory_tends_to_steady_at_small_frequency():
+    """Small T-tail at M = 0.5 in sideslip (normalwash n_y): as omega / U -> 0 the fin's complex
+    side force tends to the steady one at first order (the quasi-steady imaginary part grows as
+    omega): relative difference 2.26e-3 / 2.26e-4 / 2.26e-5 at om = 1e-2 / 1e-3 / 1e-4 (observed);
+    bounds 5e-3 / 5e-4 / 5e-5 and a ratio of 8-12 per decade."""
+    lat = NonplanarLattice.from_panels(_t_tail())
+    steady = lat.derivatives(0.5)["beta"]
+    w = lat.N[:, 1]
+    f0 = steady.force("fin")[1]
+    diffs = []
+    for om in (1e-2, 1e-3, 1e-4):
+        dcp = lat.pressures(0.5, om, w)
+        f = np.sum((dcp * lat.area * lat.N[:, 1])[lat.index("fin")])
+        diffs.append(abs(f - f0) / abs(f0))
+    print("relative difference", np.array(diffs))
+    assert diffs[0] < 5e-3 and diffs[1] < 5e-4 and diffs[2] < 5e-5
+    assert 8.0 < diffs[0] / diffs[1] < 12.0 and 8.0 < diffs[1] / diffs[2] < 12.0

@@ -1,10 +1,14 @@
-"""Steady (k = 0) doublet lattice on non-planar surfaces: T-tails, cruciform and full-span tails.
+"""Doublet lattice on non-planar surfaces (T-tails, cruciform and full-span tails): steady, and
+oscillatory with the non-planar kernel.
 
 The k = 0 limit of the doublet-lattice method is a vortex lattice: a horseshoe vortex on each
 box's quarter-chord line with trailing legs to downstream infinity along +x, the normalwash
 imposed at the box's three-quarter-chord mid-span point (influence matrix:
 `nonplanar_reference.py`, compiled in `nonplanar_kernels.py`); subsonic compressibility by
-Prandtl-Glauert. No symmetry plane is assumed: a configuration lists all its panels.
+Prandtl-Glauert. For k > 0, :meth:`NonplanarLattice.aic_oscillatory` adds the increment of
+Landahl's non-planar kernel (parabolic K1 and quartic K2 numerators, Rodden, Giesing & Kalman
+1972); on coplanar boxes it is the planar lattice (`dlm.py`) to round-off. No symmetry plane is
+assumed: a configuration lists all its panels.
 
 Frame and signs (global, the TSD's): x aft (the free stream's direction), y right (span), z up.
 
@@ -37,10 +41,16 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import nonplanar_kernels as NK
+from . import nonplanar_reference as NR
 
 __all__ = ["Panel", "NonplanarLattice", "SteadySolution", "panels_from_dicts", "interference_derivatives"]
 
 _SPACINGS = ("uniform", "cosine", "cosine-root", "cosine-tip")
+
+
+def _check_mach(mach):
+    if not (isinstance(mach, (int, float, np.floating)) and np.isfinite(mach) and 0.0 <= mach < 1.0):
+        raise ValueError(f"mach: the subsonic lattice needs 0 <= M < 1, got {mach}")
 
 
 def _fractions(spec, n: int, field_name: str) -> np.ndarray:
@@ -232,15 +242,37 @@ class NonplanarLattice:
         return np.isin(self.panel_of, idx)
 
     def aic(self, mach: float) -> np.ndarray:
-        """D [n, n] with w / U = D dCp at Mach number ``mach`` (0 <= M < 1); cached per Mach number."""
-        if not (isinstance(mach, (int, float, np.floating)) and np.isfinite(mach) and 0.0 <= mach < 1.0):
-            raise ValueError(f"mach: the subsonic lattice needs 0 <= M < 1, got {mach}")
+        """Steady D [n, n] with w / U = D dCp at Mach number ``mach`` (0 <= M < 1); cached."""
+        _check_mach(mach)
         key = float(mach)
         if key not in self._aic:
             D = np.empty((self.n, self.n))
             NK.aic(self.P, self.A, self.B, self.N, self.dx, key, D)
             self._aic = {key: D}          # keep one Mach number
         return self._aic[key]
+
+    def aic_oscillatory(self, mach: float, om: float, n_gl: int = 64) -> np.ndarray:
+        """Complex D [n, n] at Mach ``mach`` and omega / U = ``om`` (1/length), e^{i omega t}: the
+        steady horseshoes plus the increment of the non-planar kernel (Landahl; parabolic K1 and
+        quartic K2 numerators after Rodden, Giesing & Kalman 1972: `nonplanar_reference.py`);
+        ``n_gl`` Gauss-Legendre points for the kernel integrals I1, I2. om = 0 gives :meth:`aic`."""
+        if not (np.isfinite(om) and om >= 0.0):
+            raise ValueError(f"om: omega / U must be finite and >= 0, got {om}")
+        if int(n_gl) != n_gl or n_gl < 16:
+            raise ValueError(f"n_gl: must be an integer >= 16, got {n_gl}")
+        D = self.aic(mach).astype(np.complex128)
+        if om > 0.0:
+            x, w = np.polynomial.legendre.leggauss(int(n_gl))
+            NK.aic_increment(self.P, self.A, self.B, self.N, self.dx, float(mach), float(om), x, w,
+                             NR.QUARTIC, NR.COPLANAR, D)
+        return D
+
+    def pressures(self, mach: float, om: float, w: np.ndarray) -> np.ndarray:
+        """Complex dCp [n] or [n, m] for normalwash amplitudes w / U at omega / U = ``om``."""
+        w = np.asarray(w)
+        if w.shape[0] != self.n:
+            raise ValueError(f"w: needs {self.n} rows (one per box), got shape {w.shape}")
+        return np.linalg.solve(self.aic_oscillatory(mach, om), w)
 
     def freestream_normalwash(self, alpha: float, beta: float) -> np.ndarray:
         """-V . n [n] of the unit free stream at angle of attack ``alpha`` and sideslip ``beta`` (rad)."""

@@ -1,5 +1,5 @@
-"""Slow, obvious NumPy twin of the non-planar steady lattice's influence matrix
-(``nonplanar_kernels.aic``).
+"""Slow, obvious NumPy twin of the non-planar lattice's influence matrix (``nonplanar_kernels.aic``,
+steady, and ``nonplanar_kernels.aic_increment``, the oscillatory increment: second section).
 
 Steady (k = 0) limit of the doublet lattice on surfaces of any orientation: a horseshoe vortex on
 each box's quarter-chord line A -> B with trailing legs from A and B to downstream infinity along
@@ -61,3 +61,129 @@ def aic(P, A, B, N, dx, mach: float) -> np.ndarray:
     sc = np.array([1.0 / np.sqrt(1.0 - mach**2), 1.0, 1.0])
     v = horseshoe((P * sc)[:, None, :], (A * sc)[None], (B * sc)[None])
     return np.einsum("ijk,ik->ij", v, N) * (0.5 * np.asarray(dx))[None, :]
+
+
+# --- oscillatory increment (k > 0) ---------------------------------------------------------------
+#
+# D = D0 + D1, D0 the steady horseshoe above, D1 the increment of the non-planar kernel of Landahl
+# (AIAA J. 5(5), 1967) in the form of Albano & Rodden (1969, eqs. 6-9), e^{i omega t}:
+#
+#   D1_ij = -(dx_j / 8 pi) int_{-e}^{e} [P1 T1 + P2 T2] / r1^2 d eta,
+#   P1 = K1 e^{-i om x0} - K10,   P2 = K2 e^{-i om x0} - K20,   om = omega / U,
+#   K1 = -I1 - (M r1 / R) e^{-i k1 u1} / sqrt(1 + u1^2),
+#   K2 = 3 I2 + i k1 M^2 r1^2 e^{-i k1 u1} / (R^2 sqrt(1 + u1^2))
+#        + (M r1 / R) [(1 + u1^2) beta^2 r1^2 / R^2 + 2 + M r1 u1 / R] e^{-i k1 u1} / (1 + u1^2)^{3/2},
+#   I_n = int_{u1}^inf e^{-i k1 u} (1 + u^2)^{-(2n+1)/2} du (Gauss-Legendre in theta = atan u),
+#   K10 = -(1 + x0 / R),   K20 = 2 + (x0 / R)(2 + beta^2 r1^2 / R^2)   (the steady kernel, whose
+#   integral is the horseshoe D0: tested against Biot-Savart),
+#   T1 = n_r . n_s,   T2 = (r . n_r)(r . n_s) / r1^2,   r the (y, z) offset of the receiving point,
+#
+# eta along the sending line from its mid-point (direction s), r1^2 = (ybar - eta)^2 + zbar^2 with
+# ybar = (P - mid) . s, zbar = (P - mid) . n_s. As Rodden, Giesing & Kalman (J. Aircraft 9(1),
+# 1972): P1 by a parabola through eta = -e, 0, e and P2 by a quartic through eta = -e, -e/2, 0,
+# e/2, e, integrated exactly (arctan / log forms); a coplanar receiving point (zbar = 0: T2 = 0)
+# takes the planar finite-part formula of the planar lattice (reference.py), so that the planar
+# limit is that method to round-off.
+
+# quartic through xi = -1, -1/2, 0, 1/2, 1: coefficients c_k of xi^k = QUARTIC @ values
+QUARTIC = np.linalg.inv(np.vander(np.array([-1.0, -0.5, 0.0, 0.5, 1.0]), 5, increasing=True))
+COPLANAR = 1e-9     # |zbar| below this fraction of the half line e: coplanar
+
+
+def kernel_increments(x0, r1, mach: float, om: float, gl_x, gl_w):
+    """(P1, P2) of the module section above at offsets x0 and radial distances r1 (arrays); at
+    r1 = 0 (coplanar, on the line) P1 is its limit -2 (e^{-i om x0} - 1) for x0 > 0, 0 behind,
+    and P2 is 0 (its T2 factor vanishes there)."""
+    x0 = np.asarray(x0, dtype=float)
+    r1 = np.asarray(r1, dtype=float)
+    zero = r1 < 1e-12
+    r = np.where(zero, 1.0, r1)
+    b2 = 1.0 - mach**2
+    R = np.sqrt(x0**2 + b2 * r**2)
+    u1 = (mach * R - x0) / (b2 * r)
+    k1 = om * r
+    th1 = np.arctan(u1)[..., None]
+    half = 0.5 * (0.5 * np.pi - th1)
+    th = half * gl_x + 0.5 * (0.5 * np.pi + th1)
+    ph = np.exp(-1j * k1[..., None] * np.tan(th))
+    i1 = half[..., 0] * np.sum(gl_w * np.cos(th) * ph, axis=-1)
+    i2 = half[..., 0] * np.sum(gl_w * np.cos(th) ** 3 * ph, axis=-1)
+    e1 = np.exp(-1j * k1 * u1)
+    s = np.sqrt(1.0 + u1**2)
+    k1v = -i1 - (mach * r / R) * e1 / s
+    k2v = (3.0 * i2 + 1j * k1 * mach**2 * r**2 * e1 / (R**2 * s)
+           + (mach * r / R) * ((1.0 + u1**2) * b2 * r**2 / R**2 + 2.0 + mach * r * u1 / R) * e1 / s**3)
+    ex = np.exp(-1j * om * x0)
+    p1 = k1v * ex + (1.0 + x0 / R)
+    p2 = k2v * ex - (2.0 + (x0 / R) * (2.0 + b2 * r**2 / R**2))
+    p1 = np.where(zero, np.where(x0 > 0.0, -2.0 * (ex - 1.0), 0.0), p1)
+    p2 = np.where(zero, 0.0, p2)
+    return p1, p2
+
+
+def _j(t, c):
+    """J0..J3 of int t^n / (t^2 + c^2) dt and L0..L5 of int t^n / (t^2 + c^2)^2 dt at t (c > 0)."""
+    q = t * t + c * c
+    J0 = np.arctan(t / c) / c
+    J1 = 0.5 * np.log(q)
+    J2 = t - c * c * J0
+    J3 = 0.5 * t * t - c * c * J1
+    L0 = t / (2.0 * c * c * q) + np.arctan(t / c) / (2.0 * c**3)
+    L1 = -0.5 / q
+    L2 = J0 - c * c * L0
+    L3 = J1 - c * c * L1
+    L4 = J2 - c * c * L2
+    L5 = J3 - c * c * L3
+    return (J0, J1, J2), (L0, L1, L2, L3, L4, L5)
+
+
+def aic_increment(P, A, B, N, dx, mach: float, om: float, gl_x, gl_w) -> np.ndarray:
+    """D1 [n, n] (complex): the oscillatory increment of the non-planar lattice (section above)."""
+    from math import comb
+
+    n = len(dx)
+    mid = 0.5 * (A + B)
+    sv = B - A
+    sv[:, 0] = 0.0
+    L = np.linalg.norm(sv, axis=1)
+    sh = sv / L[:, None]
+    e = 0.5 * L
+    tl = (B[:, 0] - A[:, 0]) / L
+    d = P[:, None, :] - mid[None, :, :]                        # [i, j, 3]
+    yb = np.einsum("ijk,jk->ij", d, sh)
+    zb = np.einsum("ijk,jk->ij", d, N)
+    a = np.einsum("ijk,ik->ij", d, N)                          # (P - mid) . n_r
+    b = np.einsum("jk,ik->ij", sh, N)                          # s . n_r
+    T1 = N @ N.T                                               # n_r . n_s [i, j]
+    E = np.broadcast_to(e[None, :], (n, n))
+    xi = np.array([-1.0, -0.5, 0.0, 0.5, 1.0])
+    eta = E[..., None] * xi                                    # [i, j, 5]
+    x0 = d[..., 0][..., None] - eta * tl[None, :, None]
+    r1 = np.sqrt((yb[..., None] - eta) ** 2 + zb[..., None] ** 2)
+    p1, p2 = kernel_increments(x0, r1, mach, om, gl_x, gl_w)
+    A2 = (p1[..., 0] - 2.0 * p1[..., 2] + p1[..., 4]) / (2.0 * E**2)
+    B1 = (p1[..., 4] - p1[..., 0]) / (2.0 * E)
+    C0 = p1[..., 2]
+    cop = np.abs(zb) <= COPLANAR * E
+    # coplanar: finite-part integral of the parabola over (ybar - eta)^2 (reference.aic)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        fp = ((yb**2 * A2 + yb * B1 + C0) * 2.0 * E / (yb**2 - E**2)
+              + (0.5 * B1 + yb * A2) * np.log((yb - E) ** 2 / (yb + E) ** 2) + 2.0 * E * A2)
+    # non-coplanar: exact integrals of the parabola and of the quartic x (a - b eta)
+    c = np.where(cop, 1.0, np.abs(zb))
+    t1, t2 = -E - yb, E - yb
+    (J0a, J1a, J2a), La = _j(t1, c)
+    (J0b, J1b, J2b), Lb = _j(t2, c)
+    q0, q1, q2 = A2 * yb**2 + B1 * yb + C0, 2.0 * A2 * yb + B1, A2
+    it1 = q0 * (J0b - J0a) + q1 * (J1b - J1a) + q2 * (J2b - J2a)
+    ck = np.einsum("kq,ijq->ijk", QUARTIC, p2) / E[..., None] ** np.arange(5)   # of eta^k
+    dk = np.zeros(ck.shape[:2] + (6,), dtype=complex)
+    dk[..., :5] += a[..., None] * ck
+    dk[..., 1:] -= b[..., None] * ck
+    it2 = np.zeros((n, n), dtype=complex)
+    for m in range(6):
+        Dm = sum(dk[..., k] * comb(k, m) * yb ** (k - m) for k in range(m, 6))
+        it2 += Dm * (Lb[m] - La[m])
+    it2 *= np.where(cop, 0.0, zb)
+    integral = np.where(cop, T1 * fp, T1 * it1 + it2)
+    return -(dx[None, :] / (8.0 * np.pi)) * integral
