@@ -184,7 +184,7 @@ def test_rotated_all_moving_wing_is_angle_of_attack_and_hinge_moment():
 def test_example_tail_geometry_and_continuous_lattice():
     """The example's panels have the seed's parameters (aspect ratios as defined in the YAML,
     taper, leading-edge sweeps, fin root 0.33 ahead) to 1e-6, and every shared edge (tail root /
-    plate edge, plate halves on y = 0, vertical plate top / fin root) has coinciding box edges."""
+    plate edge, plate halves on y = 0, vertical plate top / fin root) has coinciding box edges; a fin root with 5 boxes on the plate's 8 is reported."""
     panels, g = _tail()
     by = {p.name: p for p in panels}
     ht, fin = by["ht_right"], by["fin"]
@@ -202,6 +202,35 @@ def test_example_tail_geometry_and_continuous_lattice():
     assert pairs == {frozenset(p) for p in (("ht_right", "plate_right"), ("ht_left", "plate_left"),
                                             ("plate_right", "plate_left"), ("plate_vertical", "fin"))}
     assert max(m for *_, m in edges) < 1e-12
+    coarse = [replace(p, n_chord=5) if p.name == "fin" else p for p in panels]
+    mis = {frozenset((a, b)): m for a, _, b, _, m in NonplanarLattice.from_panels(coarse).shared_edges()}
+    # 5 boxes on the fin root against 8 on the plate top (chord 1.2): the worst box edge, 0.6 on
+    # the plate, is 0.12 from the fin's 0.48 and 0.72
+    assert mis[frozenset(("plate_vertical", "fin"))] == pytest.approx(0.12, abs=1e-12)
+
+
+def test_rudder_as_a_chordwise_panel():
+    """A tapered swept fin split at 70 % chord into fin and rudder panels (7 + 3 boxes) is the
+    same lattice as the whole fin with 10 chordwise boxes: side force in sideslip equal to 1e-12
+    relative (observed ~1e-16). Rudder rotated by delta about its hinge line (+z, trailing edge to
+    +y): side force along -y, below the whole fin rotated by the same angle (observed 0.70
+    of it), and a hinge moment about the hinge line that opposes the rotation (negative)."""
+    cr, ct, h, sweep = 1.2, 0.36, 2.0, 0.9
+    whole = [Panel("fin", (0.0, 0.0, 0.0), cr, (sweep, 0.0, h), ct, 8, 10)]
+    split = [Panel("fin", (0.0, 0.0, 0.0), 0.7 * cr, (sweep, 0.0, h), 0.7 * ct, 8, 7),
+             Panel("rudder", (0.7 * cr, 0.0, 0.0), 0.3 * cr, (sweep + 0.7 * ct, 0.0, h), 0.3 * ct, 8, 3)]
+    a = NonplanarLattice.from_panels(whole).derivatives(0.5)["beta"].force()
+    lat = NonplanarLattice.from_panels(split)
+    b = lat.derivatives(0.5)["beta"].force()
+    assert np.allclose(a, b, rtol=0, atol=1e-12 * abs(a[1]))
+    dl = np.radians(1.0)
+    hinge_dir = (0.7 * ct + sweep - 0.7 * cr, 0.0, h)     # the rudder's leading edge, root -> tip
+    s = lat.steady(0.5, extra=lat.rotation_normalwash("rudder", hinge_dir, dl))
+    t = lat.steady(0.5, extra=lat.rotation_normalwash(["fin", "rudder"], hinge_dir, dl))
+    hm = s.hinge_moment((0.7 * cr, 0.0, 0.0), hinge_dir, "rudder")
+    print("rudder side force", s.force()[1], "whole fin", t.force()[1], "hinge moment", hm)
+    assert s.force()[1] < 0.0 and 0.3 < s.force()[1] / t.force()[1] < 0.9
+    assert hm < 0.0
 
 
 @pytest.mark.parametrize("kw, field", [

@@ -283,15 +283,23 @@ class NonplanarLattice:
         return -self.N @ V
 
     def rotation_normalwash(self, panels, axis, angle: float = 1.0) -> np.ndarray:
-        """w / U [n] of the named panels rotated by ``angle`` (rad, right-hand about ``axis``, small),
-        free stream along +x: the normal turns by angle * (axis x n), so w = -angle e_x . (axis x n).
-        The hinge point does not enter the steady normalwash (it sets the hinge moment only)."""
+        """w / U [n] of the named panels (or a boolean box mask [n]) rotated by ``angle`` (rad,
+        right-hand about ``axis``, small), free stream along +x: the normal turns by
+        angle * (axis x n), so w = -angle e_x . (axis x n). An all-moving tail is its panels, a
+        rudder a panel of its own behind the fin's (chordwise-adjacent panels). The hinge point
+        does not enter the steady normalwash (it sets the hinge moment only)."""
         a = np.asarray(axis, dtype=float)
         if a.shape != (3,) or not np.all(np.isfinite(a)) or np.linalg.norm(a) == 0.0:
             raise ValueError(f"axis: must be 3 finite components, not all zero, got {axis!r}")
         a = a / np.linalg.norm(a)
         w = -angle * np.cross(a, self.N)[:, 0]
-        return np.where(self.index(panels), w, 0.0)
+        if isinstance(panels, np.ndarray) and panels.dtype == bool:
+            if panels.shape != (self.n,):
+                raise ValueError(f"panels: a box mask needs shape ({self.n},), got {panels.shape}")
+            mask = panels
+        else:
+            mask = self.index(panels)
+        return np.where(mask, w, 0.0)
 
     def solve(self, mach: float, w: np.ndarray) -> np.ndarray:
         """dCp [n] or [n, m] for normalwash w / U [n] or [n, m]."""
