@@ -16,7 +16,7 @@ import yaml
 from aerotsd.geometry.planform import Planform, agard445_planform
 from aerotsd.linear import BoxLattice
 from aerotsd.linear import nonplanar_reference as R
-from aerotsd.linear.nonplanar import NonplanarLattice, Panel, panels_from_dicts
+from aerotsd.linear.nonplanar import NonplanarLattice, Panel, interference_derivatives, panels_from_dicts
 
 TAIL = Path(__file__).resolve().parents[2] / "examples" / "tail_lattice" / "tail_panels.yaml"
 
@@ -117,6 +117,11 @@ def test_symmetric_tail_mirrors_and_has_no_side_force_at_zero_sideslip():
     assert abs(t.force()[2]) < 1e-12 * abs(t.force("ht_right")[2])
     assert t.force("ht_right")[2] == pytest.approx(-t.force("ht_left")[2], rel=1e-10)
     assert t.force("fin")[1] < 0.0
+    # the per-radian derivatives are the finite-angle solutions over the angle, to O(angle^2)
+    d = lat.derivatives(0.5)
+    b = np.radians(2.0)
+    assert np.allclose(d["beta"].dcp * np.sin(b), t.dcp, rtol=0, atol=1e-12 * np.abs(t.dcp).max())
+    assert np.allclose(d["alpha"].force() * np.sin(np.radians(2.0)), s.force(), rtol=0, atol=1e-12 * L)
 
 
 def test_end_plate_limit_is_the_reflected_fin():
@@ -255,6 +260,10 @@ def test_bad_lattice_input_is_a_clear_error():
         lat.steady(0.5, extra=np.zeros(3))
     with pytest.raises(ValueError, match="names must be unique"):
         NonplanarLattice.from_panels([_wing(RECT6, 2, 2)[0]] * 2)
+    with pytest.raises(ValueError, match="'rudder'"):
+        interference_derivatives(_wing(RECT6, 2, 2), 0.5, fin="rudder", horizontal_block="a", horizontal_tails="b")
+    with pytest.raises(ValueError, match="box mask"):
+        lat.rotation_normalwash(np.ones(3, dtype=bool), (0.0, 1.0, 0.0))
     with pytest.raises(ValueError, match=r"panels\[0\]: unknown field"):
         panels_from_dicts([dict(name="x", root_le=[0, 0, 0], root_chord=1, tip_le=[0, 1, 0], tip_chord=1, span=3)])
 
