@@ -385,3 +385,49 @@ def test_oscillatory_tends_to_steady_at_small_frequency():
     print("relative difference", np.array(diffs))
     assert diffs[0] < 5e-3 and diffs[1] < 5e-4 and diffs[2] < 5e-5
     assert 8.0 < diffs[0] / diffs[1] < 12.0 and 8.0 < diffs[1] / diffs[2] < 12.0
+
+
+def _plated_fin_shortfall(ns, nc, widths, om, mach=0.5):
+    """Oscillating fin (span 1, chord 1, pitch about x = 0.25) on plates of the given widths
+    against the fin with its mirror image: [(|1 - Y / Y_image|, phase of Y / Y_image in deg)]."""
+    up = Panel("fin", (0.0, 0.0, 0.0), 1.0, (0.0, 0.0, 1.0), 1.0, ns, nc)
+    down = Panel("image", (0.0, 0.0, 0.0), 1.0, (0.0, 0.0, -1.0), 1.0, ns, nc)
+
+    def side(panels):
+        lat = NonplanarLattice.from_panels(panels)
+        w = lat.N[:, 1] * (1.0 + 1j * om * (lat.P[:, 0] - 0.25))     # the same motion along y for every vertical box
+        return np.sum((lat.pressures(mach, om, w) * lat.area)[lat.index("fin")])
+
+    ref = side([up, down])
+    out = []
+    for W in widths:
+        L = W // 4 if W >= 4 else 1
+        c = 1.0 + 2.0 * L
+        plate = [Panel(nm, (-L, 0.0, 0.0), c, (-L, sgn * W / 2, 0.0), c, ns * W // 2, int(nc * c))
+                 for nm, sgn in (("right", 1.0), ("left", -1.0))]
+        r = side([up] + plate) / ref
+        out.append((abs(1.0 - r), np.degrees(np.angle(r))))
+    return np.array(out)
+
+
+def test_oscillating_fin_on_a_plate_tends_to_its_image():
+    """The reflection principle holds for oscillatory flow too: a fin pitching at omega / U = 0.5
+    (M = 0.5) on a growing plate tends to the fin with its mirror image. The fin-plate pairs are
+    perpendicular (T1 = 0), so this tests the K2 part of the non-planar kernel against the planar
+    kernel of the image. 4 x 3 boxes, W = 2 / 4: shortfall 4.9 / 2.0 %, phase 1.7 / 0.8 deg
+    (observed; the steady shortfall is 5.8 / 2.6 %); bounds: below 3 % and 1 deg at W = 4, and at
+    most half the W = 2 values."""
+    s = _plated_fin_shortfall(4, 3, (2, 4), 0.5)
+    print("shortfall, phase (deg):", s.round(4).tolist())
+    assert s[1, 0] < 0.03 and abs(s[1, 1]) < 1.0
+    assert s[1, 0] < 0.5 * s[0, 0] and abs(s[1, 1]) < 0.5 * abs(s[0, 1])
+
+
+@pytest.mark.slow
+def test_oscillating_fin_on_a_plate_tends_to_its_image_fine():
+    """As above on 8 x 6 boxes, W = 2 / 4 / 8 (up to 1968 boxes, minutes): observed shortfall
+    4.5 / 1.6 / 0.73 %, phase 1.58 / 0.65 / 0.27 deg; bounds 1 % and 0.4 deg at W = 8, falling."""
+    s = _plated_fin_shortfall(8, 6, (2, 4, 8), 0.5)
+    print("shortfall, phase (deg):", s.round(4).tolist())
+    assert s[2, 0] < 0.01 and abs(s[2, 1]) < 0.4
+    assert np.all(np.diff(s[:, 0]) < 0.0) and np.all(np.diff(np.abs(s[:, 1])) < 0.0)
