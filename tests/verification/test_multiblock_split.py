@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 
 from aerotsd.grid.sheared import GridSpec, build_sheared_grid
+from aerotsd.multiblock.blockset import BlockConditions, BlockSet
 from aerotsd.multiblock.interface import Interface
-from aerotsd.multiblock.march import solve_steady_multiblock
 from aerotsd.tsd.boundary import SurfaceCondition
 from aerotsd.tsd.coefficients import nasa_ames
 from aerotsd.tsd.loads import compute_loads
@@ -43,20 +43,18 @@ def test_split_block_with_760_interfaces_reproduces_single_block_lift():
 
     K = int(np.searchsorted(g.z_f, 0.3))                 # split plane, 0.39 chords above the wing
     lower = replace(g, z_f=g.z_f[:K + 1].copy(), surf=g.surf.copy())
-    lower.z_p[-1] = g.z[K]                               # its ghost plane: the upper block's first plane
     g2 = build_sheared_grid(replace(spec, n_chord=11, n_span=6, cluster_le=0.2), _zero, _one, _zero, _zero, 2.0)
     upper = replace(g2, z_f=g.z_f[K:].copy(), kc=1, surf=np.zeros_like(g2.surf))
-    upper.z_p[0] = g.z[K - 1]
     A = BlockSolver(lower, nasa_ames(M), {"zmax": "interface"}, name="lower")
     B = BlockSolver(upper, nasa_ames(M), {"zmin": "interface"}, name="upper")
-    xa, xb = lower.x_nodes(), upper.x_nodes()
-    ya, yb = np.broadcast_to(lower.y, xa.shape), np.broadcast_to(upper.y, xb.shape)
-    to_lower = Interface(A, "zmax", (xa, ya), B, lambda s: s.phi[:, :, 0], (xb, yb))
-    to_upper = Interface(B, "zmin", (xb, yb), A, lambda s: s.phi[:, :, -1], (xa, ya))
-    assert to_lower.transfer.method == to_upper.transfer.method == "akima760"   # rectangular planes
+    # each ghost plane is put at the neighbour's first node plane by the interface
+    to_lower = Interface(A, "zmax", B, "zmin", method="akima760")
+    to_upper = Interface(B, "zmin", A, "zmax", method="akima760")
+    assert lower.z_p[-1] == pytest.approx(g.z[K], abs=1e-14) and upper.z_p[0] == pytest.approx(g.z[K - 1], abs=1e-14)
     za, zb = np.zeros((lower.ni, lower.nj)), np.zeros((upper.ni, upper.nj))
-    hist = solve_steady_multiblock([A, B], [SurfaceCondition(lower, za, za, ALPHA), SurfaceCondition(upper, zb, zb, 0.0)],
-                                   [to_lower, to_upper], SteadyControls(max_iter=3000))
-    assert all(h.converged for h in hist)
+    hist = solve_steady(BlockSet([A, B], [to_lower, to_upper]),
+                        BlockConditions([SurfaceCondition(lower, za, za, ALPHA), SurfaceCondition(upper, zb, zb, 0.0)]),
+                        SteadyControls(max_iter=3000))
+    assert hist.converged
     cl_split = compute_loads(A, None, None).CL
     assert cl_split == pytest.approx(cl_single, rel=5e-3)

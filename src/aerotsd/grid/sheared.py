@@ -95,6 +95,7 @@ class ShearedGrid:
     kc: int            # index of the mean-plane face (nodes kc-1 below, kc above)
     surf: np.ndarray = field(repr=False)  # [ni, nj] int8: OPEN, WING or WAKE
     shear_length: float = 1.0             # L_s: decay length of the shear outside the chord (xi units)
+    j0: int = 0        # first span node on the surface (0: the root lies on the ymin face)
 
     # derived in __post_init__
     def __post_init__(self):
@@ -125,6 +126,11 @@ class ShearedGrid:
         self.xiy_x = -(self.da_n[None, :] + S_f[:, None] * self.db_n[None, :]) * self.J_x
         self.xiy_n = -(self.da_n[None, :] + S_n[:, None] * self.db_n[None, :]) * self.J_n
         self.xiy_y = -(self.da_f[None, :] + S_n[:, None] * self.db_f[None, :]) * self.J_y
+
+    @property
+    def js(self) -> slice:
+        """Span nodes on the surface."""
+        return slice(self.j0, self.j0 + self.j_tip)
 
     @property
     def shape(self) -> tuple[int, int, int]:
@@ -185,14 +191,21 @@ def _blend_chord(y, s, c_s, dc_s, L, c_far=1.0):
     return b, db
 
 
-def build_sheared_grid(spec: GridSpec, x_le, chord, dx_le, dchord, semispan: float) -> ShearedGrid:
-    """Build a sheared grid around one lifting surface (root at y = 0, symmetry there).
+def build_sheared_grid(spec: GridSpec, x_le, chord, dx_le, dchord, semispan: float, *,
+                       span_faces: np.ndarray | None = None, inboard: float = 0.0,
+                       z_top: float | None = None) -> ShearedGrid:
+    """Build a sheared grid around the lifting surfaces of one block.
 
-    ``x_le, chord, dx_le, dchord`` are vectorised callables of y on [0, semispan], all in root
-    chords. Beyond the tip, x_le and chord are blended exponentially to constants (the
-    "modified" shearing, smooth at the tip; see notes §2.3) with blend length
-    ``spec.tip_blend`` (default: the larger of the tip chord and 0.3 semispan); the chord of the
-    mapping tends to the root chord far outboard.
+    ``x_le, chord, dx_le, dchord`` are vectorised callables of y on the surface span, all in root
+    chords. By default the surface spans [0, semispan] with its root on the ymin face (symmetry or
+    interface) and ``spec.n_span`` cells clustered at the tip. ``span_faces`` gives the surface's
+    span faces instead (e.g. several panels side by side, each boundary a face; ``semispan`` is
+    then their extent) and ``inboard`` a far-field extension below the lowest face (full-span
+    blocks). Beyond either end, x_le and chord are blended exponentially to constants (the
+    "modified" shearing, smooth at the tip; notes §2.3) with blend length ``spec.tip_blend``
+    (default: the larger of the end chord and 0.3 times the span); the chord of the mapping tends
+    to the root chord far outboard. ``z_top``: the zmax face at this height (an interface plane
+    above the surface, root chords) instead of the symmetric far field ``spec.z_far``.
     """
     spec.check()
     if semispan <= 0:
@@ -201,32 +214,55 @@ def build_sheared_grid(spec: GridSpec, x_le, chord, dx_le, dchord, semispan: flo
     core = clustered_unit(spec.n_chord, spec.cluster_le, spec.cluster_te)
     xi_f = faces_with_extensions(core, spec.x_upstream, spec.x_downstream, spec.stretch_x)
     # span faces
-    ycore = semispan * clustered_unit(spec.n_span, 0.0, spec.cluster_tip)
+    if span_faces is None:
+        ycore = semispan * clustered_unit(spec.n_span, 0.0, spec.cluster_tip)
+    else:
+        ycore = np.asarray(span_faces, float)
+        if ycore.ndim != 1 or ycore.size < 2 or np.any(np.diff(ycore) <= 0):
+            raise GridError("span_faces", "must be a strictly increasing list of at least 2 faces")
+    y_lo, y_hi = float(ycore[0]), float(ycore[-1])
+    span = y_hi - y_lo
     if spec.quasi_2d:
         y_f = ycore
     else:
-        y_f = faces_with_extensions(ycore, 0.0, spec.y_outboard * semispan, spec.stretch_y)
-    # normal faces: symmetric about z = 0
+        y_f = faces_with_extensions(ycore, inboard * span, spec.y_outboard * span, spec.stretch_y)
+    # normal faces: symmetric about z = 0, or cut at an interface plane z_top above it
     wz = geometric_extension(spec.dz0, spec.z_far, spec.stretch_z)
     zup = np.concatenate(([0.0], np.cumsum(wz)))
-    z_f = np.concatenate((-zup[::-1], zup[1:]))
+    if z_top is None:
+        z_f = np.concatenate((-zup[::-1], zup[1:]))
+    else:
+        if not 2.0 * spec.dz0 < z_top < spec.z_far:
+            raise GridError("z_top", f"the interface plane must lie between 2 dz0 and z_far, got {z_top}")
+        wt = geometric_extension(spec.dz0, z_top, spec.stretch_z)
+        z_f = np.concatenate((-zup[::-1], np.cumsum(wt)))
     kc = wz.size
 
-    s = semispan
-    c_tip, dc_tip = float(chord(np.array([s]))[0]), float(dchord(np.array([s]))[0])
-    a_tip, da_tip = float(x_le(np.array([s]))[0]), float(dx_le(np.array([s]))[0])
-    L = spec.tip_blend if spec.tip_blend is not None else max(c_tip, 0.3 * s)
+    def end(y0):
+        yy = np.array([y0])
+        return (float(x_le(yy)[0]), float(dx_le(yy)[0]), float(chord(yy)[0]), float(dchord(yy)[0]))
+
+    a_hi, da_hi, c_hi, dc_hi = end(y_hi)
+    a_lo, da_lo, c_lo, dc_lo = end(y_lo)
+    L_hi = spec.tip_blend if spec.tip_blend is not None else max(c_hi, 0.3 * span)
+    L_lo = spec.tip_blend if spec.tip_blend is not None else max(c_lo, 0.3 * span)
 
     def ab(y):
         y = np.asarray(y, dtype=float)
-        inside = y <= s
-        yc = np.clip(y, 0.0, s)
+        yc = np.clip(y, y_lo, y_hi)
         a, da = np.asarray(x_le(yc), float), np.asarray(dx_le(yc), float)
         b, db = np.asarray(chord(yc), float), np.asarray(dchord(yc), float)
-        ao, dao = _blend(y, s, a_tip, da_tip, L)
-        bo, dbo = _blend_chord(y, s, c_tip, dc_tip, L)
-        return (np.where(inside, a, ao), np.where(inside, b, bo),
-                np.where(inside, da, dao), np.where(inside, db, dbo))
+        ao, dao = _blend(y, y_hi, a_hi, da_hi, L_hi)
+        bo, dbo = _blend_chord(y, y_hi, c_hi, dc_hi, L_hi)
+        a, b = np.where(y <= y_hi, a, ao), np.where(y <= y_hi, b, bo)
+        da, db = np.where(y <= y_hi, da, dao), np.where(y <= y_hi, db, dbo)
+        if inboard > 0.0:   # mirror of the outboard blend below the lowest surface face
+            ai, dai = _blend(-y, -y_lo, a_lo, -da_lo, L_lo)
+            bi, dbi = _blend_chord(-y, -y_lo, c_lo, -dc_lo, L_lo)
+            low = y < y_lo
+            a, b = np.where(low, ai, a), np.where(low, bi, b)
+            da, db = np.where(low, -dai, da), np.where(low, -dbi, db)
+        return a, b, da, db
 
     a_f, b_f, da_f, db_f = ab(y_f)
     a_n, b_n, _, _ = ab(nodes_of(y_f))
@@ -235,10 +271,11 @@ def build_sheared_grid(spec: GridSpec, x_le, chord, dx_le, dchord, semispan: flo
     ni, nj = xi_f.size - 1, y_f.size - 1
     i_le = int(np.searchsorted(xi_f, 0.0))
     i_te = int(np.searchsorted(xi_f, 1.0)) - 1
-    j_tip = spec.n_span
+    j0 = int(np.searchsorted(y_f, y_lo))
+    j_tip = ycore.size - 1
     surf = np.zeros((ni, nj), dtype=np.int8)
-    surf[i_le : i_te + 1, :j_tip] = WING
-    surf[i_te + 1 :, :j_tip] = WAKE
+    surf[i_le : i_te + 1, j0 : j0 + j_tip] = WING
+    surf[i_te + 1 :, j0 : j0 + j_tip] = WAKE
     return ShearedGrid(xi_f=xi_f, y_f=y_f, z_f=z_f, a_f=a_f, b_f=b_f, da_f=da_f, db_f=db_f,
-                       a_n=a_n, b_n=b_n, semispan=s, i_le=i_le, i_te=i_te, j_tip=j_tip, kc=kc,
-                       surf=surf, shear_length=spec.shear_length)
+                       a_n=a_n, b_n=b_n, semispan=span, i_le=i_le, i_te=i_te, j_tip=j_tip, kc=kc,
+                       surf=surf, shear_length=spec.shear_length, j0=j0)

@@ -6,7 +6,7 @@ from pathlib import Path
 from typing import Literal
 
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 
 class CaseError(ValueError):
@@ -26,6 +26,8 @@ class Coefficients(_Model):
 class Flow(_Model):
     mach: float = Field(gt=0.0, lt=2.0, description="free-stream Mach number")
     alpha_deg: float = Field(0.0, ge=-10.0, le=10.0, description="angle of attack (small disturbance)")
+    beta_deg: float = Field(0.0, ge=-10.0, le=10.0, description="sideslip, positive with the wind from the "
+                                                               "right (+y): the incidence of vertical surfaces")
     gamma: float = Field(1.4, gt=1.0, lt=2.0)
     coefficients: Literal["nasa_ames", "classical"] | Coefficients = "nasa_ames"
 
@@ -84,10 +86,80 @@ class Grid(_Model):
     stretch_z: float = Field(1.15, ge=1.0, le=1.5)
 
 
+FaceName = Literal["xmin", "xmax", "ymin", "ymax", "zmin", "zmax"]
+
+
 class Block(_Model):
     orientation: Literal["horizontal", "vertical"] = "horizontal"
-    faces: dict[Literal["xmin", "xmax", "ymin", "ymax", "zmin", "zmax"],
-                Literal["farfield", "symmetry", "antisymmetry"]] = {}
+    faces: dict[FaceName, Literal["farfield", "symmetry", "antisymmetry"]] = {}
+
+
+class SurfaceSpec(_Model):
+    """A lifting surface of a block, placed in the block's plane (lengths in case units)."""
+
+    name: str = Field(description="unique name across the case (loads, plots, modes refer to it)")
+    planform: Literal["agard445", "f5"] | Trapezoid | AspectRatio | Stations
+    section: str | dict = "flat plate"
+    tip_section: str | dict | None = None
+    twist_deg: tuple[float, float] = (0.0, 0.0)
+    incidence_deg: float = 0.0
+    control_surfaces: list[ControlSurfaceSpec] = []
+    root: tuple[float, float] = Field((0.0, 0.0), description="block (x, y_b) of the root leading edge")
+    side: Literal["right", "left"] = Field("right", description="right: spans toward +y_b; left: toward -y_b "
+                                                                 "(a mirror image)")
+    n_span: int | None = Field(None, ge=1, le=500, description="span cells on this surface (default: a share "
+                                                               "of the block grid's n_span by span)")
+    pivot: float | None = Field(None, ge=0.0, le=1.0, description="all-moving surface: pivot axis at this "
+                                                                  "fraction of the root chord, along y_b")
+    sections: list[float] | None = Field(None, description="span fractions (root 0, tip 1) for Cp plots")
+
+
+class BlockSpec(_Model):
+    """One TSD block: orientation, origin in the global frame, grid, face kinds, surfaces."""
+
+    name: str
+    orientation: Literal["horizontal", "vertical"] = "horizontal"
+    origin: tuple[float, float, float] = Field((0.0, 0.0, 0.0), description="global position of the block "
+                                                                            "origin (case length units)")
+    surfaces: list[SurfaceSpec] = Field(min_length=1)
+    grid: Grid = Grid()
+    faces: dict[FaceName, Literal["farfield", "symmetry", "antisymmetry", "interface"]] = {}
+    y_inboard: float | None = Field(None, ge=0.0, description="far-field extension below the lowest surface "
+                                                              "edge, in spans (default: y_outboard when the "
+                                                              "ymin face is not symmetry or interface, else 0)")
+
+    @field_validator("name")
+    @classmethod
+    def _name(cls, v):
+        if not v or "." in v or "/" in v:
+            raise ValueError("must be a non-empty name without '.' or '/'")
+        return v
+
+
+class InterfaceSpec(_Model):
+    """Two faces ``block.face`` sharing one plane; each block's ghost plane is filled from the other."""
+
+    faces: tuple[str, str]
+    methods: tuple[Literal["auto", "akima760", "akima526"], Literal["auto", "akima760", "akima526"]] = Field(
+        ("auto", "auto"), description="method filling the first / second face's ghost plane; auto: 760 for a "
+                                      "rectangular donor plane, else 526")
+    margin: int = Field(1, ge=0, le=5, description="receivers must lie this many donor cells inside the "
+                                                   "donor plane; outside, the face is far field")
+
+    @field_validator("faces")
+    @classmethod
+    def _faces(cls, v):
+        for f in v:
+            parts = f.split(".")
+            if len(parts) != 2 or parts[1] not in ("xmin", "xmax", "ymin", "ymax", "zmin", "zmax"):
+                raise ValueError(f"'{f}': must be 'block.face' with face one of xmin, xmax, ymin, ymax, zmin, zmax")
+        return v
+
+
+class Reference(_Model):
+    chord: float | None = Field(None, gt=0.0, description="reference length c_r (default: the root chord "
+                                                          "of the first surface)")
+    area: float | None = Field(None, gt=0.0, description="reference area for CL (default: the surfaces' area)")
 
 
 class SteadyRun(_Model):
@@ -102,6 +174,8 @@ class SteadyRun(_Model):
 
 class Motion(_Model):
     kind: Literal["pitch", "plunge", "control"]
+    surfaces: list[str] | None = Field(None, description="surfaces that move (default: all); pitch is about "
+                                                         "each surface's pivot where it has one, else axis_x")
     law: Literal["sinusoidal", "step"] = "sinusoidal"
     ramp: float = Field(1.0, gt=0.0, description="step law: duration of the smoothed step (c_r/U)")
     axis_x: float = Field(0.25, description="pitch axis x from the root leading edge, in root chords")
@@ -146,11 +220,17 @@ class Output(_Model):
 
 
 class Case(_Model):
+    """A run case: one wing (``geometry`` + ``grid`` + ``block``, the one-block shorthand) or a
+    configuration of ``blocks`` joined by ``interfaces``."""
+
     name: str
     flow: Flow
-    geometry: Geometry
+    geometry: Geometry | None = None
     grid: Grid = Grid()
     block: Block = Block()
+    blocks: list[BlockSpec] | None = None
+    interfaces: list[InterfaceSpec] = []
+    reference: Reference = Reference()
     run: Run = Run()
     output: Output = Output()
 
@@ -158,6 +238,28 @@ class Case(_Model):
     @classmethod
     def _name(cls, v):
         return check_name(v)
+
+    @model_validator(mode="after")
+    def _one_form(self):
+        if (self.geometry is None) == (self.blocks is None):
+            raise ValueError("give either geometry (one wing) or blocks (a configuration), not both or neither")
+        if self.blocks is not None:
+            names = [b.name for b in self.blocks]
+            dup = sorted({n for n in names if names.count(n) > 1})
+            if dup:
+                raise ValueError(f"blocks: block names must be unique; repeated: {dup}")
+            sn = [s.name for b in self.blocks for s in b.surfaces]
+            dup = sorted({n for n in sn if sn.count(n) > 1})
+            if dup:
+                raise ValueError(f"blocks.surfaces: surface names must be unique; repeated: {dup}")
+            for itf in self.interfaces:
+                for f in itf.faces:
+                    b = f.split(".")[0]
+                    if b not in names:
+                        raise ValueError(f"interfaces.faces: '{f}': no block named '{b}'; blocks: {names}")
+        elif self.interfaces:
+            raise ValueError("interfaces: need blocks")
+        return self
 
 
 def check_name(v: str) -> str:

@@ -1,20 +1,20 @@
 """Block interfaces: the ghost ("imaginary") plane of one block filled from a neighbour's nodes.
 
-Seed section II.C: the receiver's ghost plane lies one spacing outside its interface face; its
-points are generally not nodes of the donor, so the donor's nodes on the plane nearest to it are
-interpolated there with Akima's methods: TOMS 760 where the donor plane is a rectangular grid in
-the interface coordinates, TOMS 526 where it is irregular (a swept, sheared donor). Both source
-geometries are fixed, so each transfer operator is set up once (526: one sparse matrix; 760: all
-geometry precomputed) and applied per exchange.
+Seed section II.C: two blocks share an interface plane (a face of each); each block's ghost
+plane lies one spacing outside its face, at the neighbour's first node plane, and is filled by
+interpolating the neighbour's nodes on that plane with Akima's methods: TOMS 760 where the
+donor plane is a rectangular grid in the interface coordinates (the vertical block's bottom
+plane), TOMS 526 where it is irregular (a swept, sheared donor). Both geometries are fixed, so
+each transfer is set up once (526: one sparse matrix; 760: all geometry precomputed).
 
-Coordinates: each block sits in the global frame through its orientation and an origin offset;
-an interface is described by the two in-plane global coordinates (u, v) of both point sets.
-
-Status: the rectangular-grid (760) exchange is verified (a block split at a plane above a wing,
-the halves on non-matching grids, reproduces the single-block lift to 0.02 %). The scattered
-(526) exchange between two sheared planes diverges in the lagged iteration: near the hull of a
-sheared plane some 526 weights sum to ~10 in magnitude (thin border triangles), an amplification
-the lagged ghost-plane coupling does not survive. Open work.
+Coverage. A receiver is filled from the donor only where it lies inside the donor's node
+region, at least ``margin`` donor cells in from its border (a polygon test against the ring of
+donor nodes; the outline of a sheared plane need not be convex). Elsewhere the face acts as far
+field (the ghost is extrapolated from the interior, as on a far-field face). So no receiver
+depends on a triangle spanning a concave part of the donor outline, where 526's weights are
+large, nor on Akima's extrapolation beyond the hull, which grows quadratically: with every
+receiver in a donor cell the 526 weights stay bounded (max row sum of |W| reported as
+``amplification``; about 1-2 where 526 is stable, against ~10 at the hull of a sheared plane).
 """
 
 from __future__ import annotations
@@ -22,8 +22,17 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from matplotlib.path import Path as _Path
 
 from ..interp import Akima526Operator, Akima760Operator
+from ..grid.sheared import shear_S
+from .block import to_global
+
+AXIS_OF_FACE = {"xmin": (0, 0), "xmax": (0, 1), "ymin": (1, 0), "ymax": (1, 1), "zmin": (2, 0), "zmax": (2, 1)}
+
+
+class InterfaceError(ValueError):
+    """An interface that cannot be built; the message names the blocks and faces."""
 
 
 def _is_tensor(u: np.ndarray, v: np.ndarray, rtol: float = 1e-12) -> bool:
@@ -33,46 +42,243 @@ def _is_tensor(u: np.ndarray, v: np.ndarray, rtol: float = 1e-12) -> bool:
     return bool(np.all(np.abs(u - u[:, :1]) <= rtol * su) and np.all(np.abs(v - v[:1, :]) <= rtol * sv))
 
 
+def _rows_in_v(vd: np.ndarray, rtol: float = 1e-12) -> bool:
+    """True when v[i, j] depends on j only and increases with it (every face plane of a sheared block)."""
+    sv = np.ptp(vd) or 1.0
+    return bool(np.all(np.abs(vd - vd[:1, :]) <= rtol * sv) and np.all(np.diff(vd[0]) > 0))
+
+
+def index_coordinates(ud, vd, uq, vq):
+    """Fractional donor indices (I, J) of points (uq, vq) inside a plane whose v depends on j only
+    and whose u increases with i on every row: the exact inverse of the bilinear cell map."""
+    v = vd[0]
+    j = np.clip(np.searchsorted(v, vq, side="right") - 1, 0, v.size - 2)
+    t = (vq - v[j]) / (v[j + 1] - v[j])
+    line = (1.0 - t)[:, None] * ud[:, j].T + t[:, None] * ud[:, j + 1].T          # [m, n1]
+    i = np.array([np.clip(np.searchsorted(row, q, side="right") - 1, 0, row.size - 2) for row, q in zip(line, uq)])
+    r = np.arange(uq.size)
+    s = (uq - line[r, i]) / (line[r, i + 1] - line[r, i])
+    return i + s, j + t
+
+
+def _ring(u: np.ndarray, v: np.ndarray, m: int) -> np.ndarray:
+    """Closed outline [n, 2] of a structured node plane (u, v)[n1, n2] shrunk by m index rows."""
+    u, v = u[m:u.shape[0] - m, m:u.shape[1] - m], v[m:v.shape[0] - m, m:v.shape[1] - m]
+    if u.shape[0] < 2 or u.shape[1] < 2:
+        return np.zeros((0, 2))
+    pts = [np.column_stack((u[:, 0], v[:, 0])), np.column_stack((u[-1, 1:], v[-1, 1:])),
+           np.column_stack((u[-2::-1, -1], v[-2::-1, -1])), np.column_stack((u[0, -2:0:-1], v[0, -2:0:-1]))]
+    return np.concatenate(pts)
+
+
+def coverage(ud, vd, ur, vr, margin: int = 1) -> np.ndarray:
+    """Receivers (ur, vr)[m1, m2] inside the donor node region (ud, vd)[n1, n2], ``margin`` cells in."""
+    ring = _ring(np.asarray(ud, float), np.asarray(vd, float), margin)
+    if ring.shape[0] < 3:
+        return np.zeros(np.shape(ur), dtype=bool)
+    inside = _Path(ring, closed=False).contains_points(np.column_stack((np.ravel(ur), np.ravel(vr))))
+    return inside.reshape(np.shape(ur))
+
+
 @dataclass
 class PlaneTransfer:
-    """Interpolation from a donor node plane (u_d, v_d)[n1, n2] to receiver points (u_r, v_r)[m1, m2]."""
+    """Interpolation from a donor node plane (u_d, v_d)[n1, n2] to the covered receivers."""
 
     method: str
     operator: object
-    shape: tuple
+    shape: tuple            # receiver plane shape
+    mask: np.ndarray        # [shape] receivers filled from the donor
+    flip: tuple = (False, False)   # 760: donor axes reversed to make them increasing
 
     @classmethod
-    def build(cls, ud, vd, ur, vr, method: str = "auto", ncp: int = 4) -> "PlaneTransfer":
+    def build(cls, ud, vd, ur, vr, method: str = "auto", ncp: int = 4, margin: int = 1,
+              mask: np.ndarray | None = None) -> "PlaneTransfer":
         ud, vd, ur, vr = (np.asarray(a, float) for a in (ud, vd, ur, vr))
+        mask = coverage(ud, vd, ur, vr, margin) if mask is None else np.asarray(mask, bool)
+        tensor = _is_tensor(ud, vd)
         if method == "auto":
-            method = "akima760" if _is_tensor(ud, vd) else "akima526"
+            method = "akima760" if tensor else "akima526"
+        uq, vq = ur[mask], vr[mask]
+        flip = (False, False)
         if method == "akima760":
-            if not _is_tensor(ud, vd):
-                raise ValueError("interface.method: akima760 needs a rectangular donor plane; use akima526")
-            op = Akima760Operator(ud[:, 0], vd[0, :], ur.ravel(), vr.ravel())
+            if not tensor:
+                raise InterfaceError("interface.method: akima760 needs a rectangular donor plane; use akima526")
+            xu, yv = ud[:, 0], vd[0, :]
+            flip = (bool(xu[-1] < xu[0]), bool(yv[-1] < yv[0]))
+            op = Akima760Operator(xu[::-1] if flip[0] else xu, yv[::-1] if flip[1] else yv, uq, vq)
         elif method == "akima526":
-            op = Akima526Operator(ud.ravel(), vd.ravel(), ur.ravel(), vr.ravel(), ncp=ncp)
+            index = _rows_in_v(vd)
+            if index:   # 526 in the donor's index coordinates (see the module docstring)
+                I, J = np.meshgrid(np.arange(ud.shape[0], dtype=float), np.arange(ud.shape[1], dtype=float),
+                                   indexing="ij")
+                iq, jq = index_coordinates(ud, vd, uq, vq)
+                su, sv, tu, tv = I, J, iq, jq
+            else:
+                su, sv, tu, tv = ud, vd, uq, vq
+            # donor nodes near the covered receivers only (the triangulation's cost grows fast)
+            keep = np.ones(ud.shape, bool)
+            if tu.size:
+                pad_u = 3.0 * (1.0 if index else max(np.max(np.abs(np.diff(ud, axis=0))), 1e-12))
+                pad_v = 3.0 * (1.0 if index else max(np.max(np.abs(np.diff(vd, axis=1))), 1e-12))
+                keep = ((su >= tu.min() - pad_u) & (su <= tu.max() + pad_u)
+                        & (sv >= tv.min() - pad_v) & (sv <= tv.max() + pad_v))
+            op = _Restricted526(Akima526Operator(su[keep], sv[keep], tu, tv, ncp=ncp), keep.ravel())
+            method = "akima526-index" if index else "akima526"
         else:
-            raise ValueError(f"interface.method: must be auto, akima760 or akima526, got '{method}'")
-        return cls(method=method, operator=op, shape=ur.shape)
+            raise InterfaceError(f"interface.method: must be auto, akima760 or akima526, got '{method}'")
+        return cls(method=method, operator=op, shape=ur.shape, mask=mask, flip=flip)
+
+    @property
+    def amplification(self) -> float:
+        """Max over receivers of sum |w| (1 for an interpolant with positive weights)."""
+        if self.method.startswith("akima526"):
+            return float(np.abs(self.operator.op.matrix).sum(axis=1).max()) if self.mask.any() else 0.0
+        return float("nan")
 
     def __call__(self, values: np.ndarray) -> np.ndarray:
+        """Ghost values [shape]; NaN where a receiver is not covered."""
         z = np.asarray(values, float)
-        out = self.operator(z if self.method == "akima760" else z.ravel())
-        return np.asarray(out).reshape(self.shape)
+        out = np.full(self.shape, np.nan)
+        if not self.mask.any():
+            return out
+        if self.method == "akima760":
+            zz = z[::-1] if self.flip[0] else z
+            zz = zz[:, ::-1] if self.flip[1] else zz
+            out[self.mask] = np.asarray(self.operator(np.ascontiguousarray(zz))).ravel()
+        else:
+            out[self.mask] = self.operator(z.ravel())
+        return out
+
+
+class _Restricted526:
+    def __init__(self, op, keep):
+        self.op, self.keep = op, keep
+
+    def __call__(self, z):
+        return np.asarray(self.op(z[self.keep])).ravel()
+
+
+def face_plane(solver, face: str, ghost: bool = False) -> np.ndarray:
+    """Global coordinates [n1, n2, 3] of the node plane next to ``face`` (or of its ghost plane).
+
+    The solver carries ``orientation`` and ``origin`` (global position of its block origin);
+    the plane's index order is that of the face (the two other block axes in order).
+    """
+    g = solver.grid
+    axis, hi = AXIS_OF_FACE[face]
+    y = g.y
+    if axis == 1:
+        j = -1 if hi else 0
+        if ghost:
+            # ghost row: the mapping extended linearly through the boundary face
+            f = -1 if hi else 0
+            a = 2.0 * g.a_f[f] - g.a_n[j]
+            b = 2.0 * g.b_f[f] - g.b_n[j]
+            yv = g.y_p[-1 if hi else 0]
+        else:
+            a, b, yv = g.a_n[j], g.b_n[j], g.y[j]
+        xx = a + g.xi + (b - 1.0) * shear_S(g.xi, g.shear_length)                  # [ni]
+        X = np.broadcast_to(xx[:, None], (g.ni, g.nk))
+        Y = np.full((g.ni, g.nk), yv)
+        Z = np.broadcast_to(g.z[None, :], (g.ni, g.nk))
+    elif axis == 2:
+        X = g.x_nodes()
+        Y = np.broadcast_to(y[None, :], X.shape)
+        zv = (g.z_p[-1] if hi else g.z_p[0]) if ghost else g.z[-1 if hi else 0]
+        Z = np.full(X.shape, zv)
+    else:
+        xi0 = (g.xi_p[-1] if hi else g.xi_p[0]) if ghost else g.xi[-1 if hi else 0]
+        xx = g.x_at(np.array([xi0]))[0]                                               # [nj]
+        X = np.broadcast_to(xx[:, None], (g.nj, g.nk))
+        Y = np.broadcast_to(y[:, None], (g.nj, g.nk))
+        Z = np.broadcast_to(g.z[None, :], (g.nj, g.nk))
+    local = np.stack(np.broadcast_arrays(X, Y, Z), axis=-1)
+    return to_global(solver.orientation, local) + np.asarray(solver.origin, float)
+
+
+def face_position(solver, face: str) -> float:
+    """Global coordinate of a boundary face's plane along its normal axis."""
+    g = solver.grid
+    axis, hi = AXIS_OF_FACE[face]
+    if axis == 0:
+        raise InterfaceError(f"block '{solver.name}': face {face}: x faces cannot be interfaces (sheared in x)")
+    local = np.zeros(3)
+    local[axis] = (g.y_f if axis == 1 else g.z_f)[-1 if hi else 0]
+    p = to_global(solver.orientation, local) + np.asarray(solver.origin, float)
+    n = np.abs(to_global(solver.orientation, np.eye(3)[axis]))
+    return float(p[int(np.argmax(n))])
+
+
+def align_ghost(solver, face: str, coordinate: float) -> None:
+    """Put the ghost node of ``face`` at the global ``coordinate`` along the face normal (the
+    neighbour's first node plane), so the interface fluxes use the true node distance."""
+    g = solver.grid
+    axis, hi = AXIS_OF_FACE[face]
+    e = to_global(solver.orientation, np.eye(3)[axis])
+    k = int(np.argmax(np.abs(e)))
+    local = (coordinate - float(np.asarray(solver.origin, float)[k])) / e[k]
+    arr = g.y_p if axis == 1 else g.z_p
+    f = (g.y_f if axis == 1 else g.z_f)[-1 if hi else 0]
+    if (local - f) * (1 if hi else -1) <= 0:
+        raise InterfaceError(f"block '{solver.name}': face {face}: the neighbour's node plane is not outside the face")
+    arr[-1 if hi else 0] = local
+
+
+def face_values(solver, face: str) -> np.ndarray:
+    """phi on the node plane next to ``face``, in the face's index order."""
+    axis, hi = AXIS_OF_FACE[face]
+    idx = [slice(None)] * 3
+    idx[axis] = -1 if hi else 0
+    return solver.phi[tuple(idx)]
+
+
+def outward_normal(solver, face: str) -> np.ndarray:
+    axis, hi = AXIS_OF_FACE[face]
+    n = np.zeros(3)
+    n[axis] = 1.0 if hi else -1.0
+    return to_global(solver.orientation, n)
 
 
 class Interface:
-    """Fill ``receiver``'s ghost plane on ``face`` from ``donor``'s node plane ``plane``.
+    """Fill ``receiver``'s ghost plane on ``face`` from ``donor``'s nodes next to ``donor_face``.
 
-    ``receiver_points`` / ``donor_points``: (u, v) global in-plane coordinates of the receiver's
-    ghost-plane points and of the donor plane's nodes, each [n1, n2] in the face's index order.
-    ``donor_plane``: callable(donor solver) -> values [n1, n2] on that plane.
+    Both faces must lie in one global plane and face each other. ``method``: auto (760 for a
+    rectangular donor plane, else 526), akima760 or akima526.
     """
 
-    def __init__(self, receiver, face: str, receiver_points, donor, donor_plane, donor_points, method="auto"):
-        self.receiver, self.face, self.donor, self.donor_plane = receiver, face, donor, donor_plane
-        self.transfer = PlaneTransfer.build(*donor_points, *receiver_points, method=method)
+    def __init__(self, receiver, face: str, donor, donor_face: str, method: str = "auto", margin: int = 1,
+                 ncp: int = 4):
+        self.receiver, self.face, self.donor, self.donor_face = receiver, face, donor, donor_face
+        where = f"interface {receiver.name}.{face} <- {donor.name}.{donor_face}"
+        nr, nd = outward_normal(receiver, face), outward_normal(donor, donor_face)
+        if not np.allclose(nr, -nd, atol=1e-12):
+            raise InterfaceError(f"{where}: the faces do not face each other (outward normals {nr} and {nd})")
+        self.receiver_normal = nr
+        ax = int(np.argmax(np.abs(nr)))
+        inplane = [a for a in range(3) if a != ax]
+        # the two faces must be one plane; the ghost plane then sits at the donor's node plane
+        fr, fd = face_position(receiver, face), face_position(donor, donor_face)
+        if abs(fr - fd) > 1e-9 * max(1.0, abs(fr)):
+            raise InterfaceError(f"{where}: the faces are not one plane (global {'xyz'[ax]} = {fr:.6g} and {fd:.6g})")
+        plane_d = face_plane(donor, donor_face)
+        align_ghost(receiver, face, float(np.mean(plane_d[..., ax])))
+        plane_r = face_plane(receiver, face, ghost=True)
+        ur, vr = plane_r[..., inplane[0]], plane_r[..., inplane[1]]
+        ud, vd = plane_d[..., inplane[0]], plane_d[..., inplane[1]]
+        self.points = (ur, vr)
+        self.transfer = PlaneTransfer.build(ud, vd, ur, vr, method=method, ncp=ncp, margin=margin)
+        if not self.transfer.mask.any():
+            raise InterfaceError(f"{where}: no ghost-plane point lies inside the donor's node plane "
+                                 "(the blocks do not overlap on the interface)")
+
+    @property
+    def method(self) -> str:
+        return self.transfer.method
+
+    @property
+    def covered(self) -> float:
+        return float(self.transfer.mask.mean())
 
     def exchange(self) -> None:
-        self.receiver.set_ghost(self.face, self.transfer(self.donor_plane(self.donor)))
+        self.receiver.set_ghost(self.face, self.transfer(face_values(self.donor, self.donor_face)),
+                                self.transfer.mask)

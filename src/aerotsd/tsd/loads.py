@@ -52,7 +52,7 @@ def _phi_x_pair(up: np.ndarray, lo: np.ndarray, grid: ShearedGrid):
     take the mean there (the jump starts from zero: no spurious circulation ahead of the edge)."""
     fu, fl = _faces(up, grid), _faces(lo, grid)
     le = grid.i_le
-    js = slice(0, grid.j_tip)
+    js = grid.js
     mean = 0.5 * (fu[le, js] + fl[le, js])
     fu[le, js] = mean
     fl[le, js] = mean
@@ -75,7 +75,7 @@ def compute_loads(solver, dt: float | None, scheme: TimeScheme | None, x_ref: fl
         cpl -= 2.0 * ptl
     on = g.surf == WING
     dcp = np.where(on, cpl - cpu, 0.0)
-    js = slice(0, g.j_tip)
+    js = g.js
     b = g.b_n[js]
     dxi = g.dxi[:, None]
     cl = np.sum(dcp[:, js] * dxi, axis=0)

@@ -56,12 +56,18 @@ class SteadyHistory:
     time_step: float | None = None   # method "time": the final step (halved while inner iterations stall)
 
 
+def _grid_extremes(solver) -> tuple[float, float]:
+    """(smallest dz, largest J) over the blocks of a solver (one BlockSolver or a BlockSet)."""
+    grids = [b.grid for b in getattr(solver, "blocks", [solver])]
+    return min(float(np.min(np.abs(g.dz))) for g in grids), max(float(np.max(g.J_n)) for g in grids)
+
+
 def steady_dt_cycle(solver: BlockSolver, c: SteadyControls) -> np.ndarray:
-    g = solver.grid
-    s_min = c.s_min if c.s_min is not None else (0.5 * float(np.min(np.abs(g.dz)))) ** 2
+    dz_min, j_max = _grid_extremes(solver)
+    s_min = c.s_min if c.s_min is not None else (0.5 * dz_min) ** 2
     s_max = c.s_max if c.s_max is not None else float(np.clip(1000.0 * solver.c.mach**2, 10.0, 400.0))
     s = np.geomspace(s_min, s_max, c.cycle)
-    return np.sqrt(s * solver.c.A / np.max(g.J_n))
+    return np.sqrt(s * solver.c.A / j_max)
 
 
 def solve_steady(solver: BlockSolver, bc: SurfaceCondition, controls: SteadyControls | None = None,
@@ -91,11 +97,7 @@ def solve_steady(solver: BlockSolver, bc: SurfaceCondition, controls: SteadyCont
 def steady_residual(solver: BlockSolver) -> float:
     """RMS of the steady residual (time terms off) of the current state; phi and the wake jump are
     unchanged (scratch arrays are rewritten by the next iteration)."""
-    gam = solver.gam.copy()
-    R = solver.compute_residual(1.0, TIME_SCHEMES[1], steady=True)
-    rms = float(np.sqrt(np.mean(R * R)))
-    solver.gam[...] = gam
-    return rms
+    return solver.steady_rms()
 
 
 def _time_march_loop(solver, c, h, sch, log):
@@ -114,7 +116,7 @@ def _time_march_loop(solver, c, h, sch, log):
         return
     n_steps = max(c.max_iter // c.inner, 1)
     dt, slow = c.time_step, 0
-    best = [r_first, solver.phi_p.copy(), solver.gam.copy()]
+    best = [r_first, solver.get_state()]
 
     def halve(n, why):
         nonlocal dt, slow
@@ -127,8 +129,7 @@ def _time_march_loop(solver, c, h, sch, log):
         return True
 
     def restore():
-        solver.phi_p[...] = best[1]
-        solver.gam[...] = best[2]
+        solver.set_state(best[1])
 
     for n in range(n_steps):
         solver.begin_step()
@@ -159,7 +160,7 @@ def _time_march_loop(solver, c, h, sch, log):
                 raise SolverDivergence(solver.name, n, c.inner, info.argmax, rms, "lower steady.time_step")
             continue
         if rms < best[0]:
-            best = [rms, solver.phi_p.copy(), solver.gam.copy()]
+            best = [rms, solver.get_state()]
         if log and (n + 1) % (10 * c.check) == 0:
             log(f"  step {n + 1:5d}  steady rms {rms:.3e}  (iterations {h.iterations})")
         if rms < c.tol * r_first:
@@ -177,7 +178,7 @@ def _steady_loop(solver, c, h, dts, sch, log):
         h.iterations = it + 1
         r_first = info.rms if r_first is None else r_first
         if r_first > 0 and info.rms > c.growth_limit * r_first:
-            raise SolverDivergence(solver.name, 0, it, info.argmax, info.rms,
+            raise SolverDivergence(info.block or solver.name, 0, it, info.argmax, info.rms,
                                    "lower steady.s_max (the largest pseudo time step)")
         if log and it % 100 == 0:
             log(f"  iter {it:5d}  rms {info.rms:.3e}  max {info.max:.3e} at {info.argmax}")
@@ -190,9 +191,9 @@ def pseudo_tau(solver: BlockSolver, m: int, levels: int, s_top: float) -> float 
     """Pseudo-time parameter of internal iteration m: the cycle (dz_min/2)^2 .. s_top (in s = J tau)."""
     if levels <= 0:
         return None
-    g = solver.grid
-    s = np.geomspace((0.5 * float(np.min(g.dz))) ** 2, s_top, levels)[m % levels]
-    return float(s / np.max(g.J_n))
+    dz_min, j_max = _grid_extremes(solver)
+    s = np.geomspace((0.5 * dz_min) ** 2, s_top, levels)[m % levels]
+    return float(s / j_max)
 
 
 @dataclass
@@ -242,7 +243,7 @@ def run_forced(solver: BlockSolver, bc: SurfaceCondition, motion, *, steps_per_c
                n_cycles: int | None = None, n_harmonic_cycles: int = 1, dt: float | None = None,
                n_steps: int | None = None, time_order: int = 2, max_inner: int = 10,
                inner_tol: float = 1e-3, x_ref: float = 0.25, history: ForcedHistory | None = None,
-               pseudo_levels: int = 6, s_top: float = 10.0, log=None) -> ForcedHistory:
+               pseudo_levels: int = 6, s_top: float = 10.0, log=None, record=None) -> ForcedHistory:
     """March a prescribed motion (SinusoidalMotion or StepMotion) from the current (steady) state.
 
     Sinusoidal: ``steps_per_cycle`` x ``n_cycles`` steps; the first harmonics (complex,
@@ -254,7 +255,13 @@ def run_forced(solver: BlockSolver, bc: SurfaceCondition, motion, *, steps_per_c
     s = J tau cycled geometrically from (dz_min/2)^2 to ``s_top`` over ``pseudo_levels``
     iterations (the steady ADI sequence); at the physical step alone the AF iteration barely
     reduces the residual where A = M^2 is small. The converged step does not depend on tau.
+    ``record(solver, dt, scheme) -> (CL, CM, fields)`` gives the loads of a step (default: the
+    single block's `compute_loads`); ``fields`` (a dict of arrays) go into the harmonics.
     """
+    if record is None:
+        def record(s, dt_, sch_):
+            L = compute_loads(s, dt_, sch_, x_ref=x_ref)
+            return L.CL, L.CM, dict(cl=L.cl, cm=L.cm, cp_up=L.cp_up, cp_lo=L.cp_lo)
     h = history if history is not None else ForcedHistory()
     sch = TIME_SCHEMES[time_order]
     periodic = isinstance(motion, SinusoidalMotion)
@@ -285,19 +292,18 @@ def run_forced(solver: BlockSolver, bc: SurfaceCondition, motion, *, steps_per_c
                 r0 = info.rms
             elif info.rms <= inner_tol * r0:
                 break
-        loads = compute_loads(solver, dt, sch, x_ref=x_ref)
+        CL, CM, fields = record(solver, dt, sch)
         h.t.append(t)
         h.q.append(np.array(q, dtype=float))
-        h.CL.append(loads.CL)
-        h.CM.append(loads.CM)
+        h.CL.append(CL)
+        h.CM.append(CM)
         h.inner.append(m + 1)
         h.rms.append(info.rms)
         h.steps = n + 1
         if n >= first_harm:
-            acc.add(t, q=q, CL=loads.CL, CM=loads.CM, cl=loads.cl, cm=loads.cm,
-                    cp_up=loads.cp_up, cp_lo=loads.cp_lo)
+            acc.add(t, q=q, CL=CL, CM=CM, **fields)
         if log and n % steps_per_cycle == 0:
-            log(f"  step {n:5d}  t {t:8.3f}  CL {loads.CL:+.5f}  inner {m + 1}")
+            log(f"  step {n:5d}  t {t:8.3f}  CL {CL:+.5f}  inner {m + 1}")
     if acc is not None:
         res = acc.result()
         q1 = res.pop("q")[0]

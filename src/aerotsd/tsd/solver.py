@@ -42,14 +42,17 @@ class IterationInfo:
     max: float          # max |R| before the update
     argmax: tuple       # (i, j, k) of max |R|
     dphi: float         # max |dphi| of the update
+    block: str | None = None   # the block of max |R| (several blocks)
 
 
 class BlockSolver:
     """State and AF iteration of one block (block coordinates, nondimensional by c_r)."""
 
     def __init__(self, grid: ShearedGrid, coeffs: TSDCoefficients, faces: dict[str, str] | None = None,
-                 name: str = "block"):
+                 name: str = "block", orientation: str = "horizontal", origin=(0.0, 0.0, 0.0)):
         self.grid, self.c, self.name = grid, coeffs, name
+        # placement in the global frame (multiblock/block.py): x_global = origin + Q^T x_block
+        self.orientation, self.origin = orientation, np.asarray(origin, dtype=float)
         faces = dict(faces or {})
         unknown = set(faces) - set(FACES)
         if unknown:
@@ -98,6 +101,7 @@ class BlockSolver:
         self.xphys = grid.x_nodes()
         # ghost planes of interface faces, filled from outside (multiblock exchange)
         self.ghost = {f: None for f in FACES if default[f] == "interface"}
+        self.ghost_mask = {f: None for f in self.ghost}   # False: not covered, far field there
         self.step_count = 0
 
     # ---- state access ---------------------------------------------------------------------
@@ -111,11 +115,35 @@ class BlockSolver:
         self.wup[...] = wup
         self.wlo[...] = wlo
 
-    def set_ghost(self, face: str, values: np.ndarray) -> None:
-        """Fill the ghost plane of an interface face (shape of that face's node plane)."""
+    def set_ghost(self, face: str, values: np.ndarray, mask: np.ndarray | None = None) -> None:
+        """Fill the ghost plane of an interface face (shape of that face's node plane); where
+        ``mask`` is False the neighbour does not cover the face and the ghost is extrapolated
+        from the interior as on a far-field face."""
         if face not in self.ghost:
             raise ValueError(f"block '{self.name}': face {face} is not an interface face")
         self.ghost[face] = np.asarray(values, dtype=float)
+        self.ghost_mask[face] = None if mask is None or np.all(mask) else np.asarray(mask, bool)
+
+    def get_state(self):
+        """A copy of the iterated state (potential with ghosts, wake jump)."""
+        return self.phi_p.copy(), self.gam.copy()
+
+    def set_state(self, state) -> None:
+        self.phi_p[...] = state[0]
+        self.gam[...] = state[1]
+
+    def steady_rms(self) -> float:
+        """RMS of the steady residual (time terms off) of the current state; phi and the wake
+        jump are unchanged (scratch arrays are rewritten by the next iteration)."""
+        gam = self.gam.copy()
+        R = self.compute_residual(1.0, TIME_SCHEMES[1], steady=True)
+        rms = float(np.sqrt(np.mean(R * R)))
+        self.gam[...] = gam
+        return rms
+
+    @property
+    def n_nodes(self) -> int:
+        return self.grid.n_nodes
 
     @property
     def kind_effective(self) -> np.ndarray:
@@ -149,7 +177,13 @@ class BlockSolver:
                         raise RuntimeError(f"block '{self.name}': interface face {FACES[face_id]} has no ghost plane yet")
                     inner = [slice(1, -1)] * 3
                     inner[axis] = g
-                    p[tuple(inner)] = gh
+                    mask = self.ghost_mask[FACES[face_id]]
+                    if mask is None:
+                        p[tuple(inner)] = gh
+                    else:       # uncovered part of the face: a plane with phi_n = 0 (mirror ghost)
+                        ib = list(inner)
+                        ib[axis] = b
+                        p[tuple(inner)] = np.where(mask, gh, p[tuple(ib)])
                     # edges of the ghost plane: extrapolated from it
                 else:
                     p[sl] = 2.0 * p[sb] - p[sb2]
