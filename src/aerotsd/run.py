@@ -46,8 +46,14 @@ class BlockModel:
     bc: SurfaceCondition | None = None
     sections: dict = field(default_factory=dict)   # surface name -> span fractions for plots
 
+    empty: bool = False                # no surface: the grid follows a mapping planform
+
+    @property
+    def surfaces(self) -> list[PlacedSurface]:
+        return [] if self.empty else self.planform.surfaces
+
     def surface(self, name: str) -> PlacedSurface:
-        return next(s for s in self.planform.surfaces if s.name == name)
+        return next(s for s in self.surfaces if s.name == name)
 
 
 @dataclass
@@ -163,7 +169,7 @@ def _interface_plane(case: Case, spec: BlockSpec, c_ref: float) -> float | None:
     for itf in case.interfaces:
         for me, other in ((0, 1), (1, 0)):
             b, face = itf.faces[me].split(".")
-            if b != spec.name or face not in ("zmax",):
+            if b != spec.name or face != "zmax":
                 continue
             ob, oface = itf.faces[other].split(".")
             partner = next(p for p in case.blocks if p.name == ob)
@@ -176,10 +182,10 @@ def _interface_plane(case: Case, spec: BlockSpec, c_ref: float) -> float | None:
     return None
 
 
-def _place(spec: BlockSpec, surfaces: list[LiftingSurface], c_ref: float, n_span_total: int) -> list[PlacedSurface]:
+def _place(sspecs, surfaces: list[LiftingSurface], c_ref: float, n_span_total: int) -> list[PlacedSurface]:
     spans = np.array([s.planform.semispan for s in surfaces])
     out = []
-    for ss, ls, sp in zip(spec.surfaces, surfaces, spans):
+    for ss, ls, sp in zip(sspecs, surfaces, spans):
         n = ss.n_span if ss.n_span is not None else max(2, int(round(n_span_total * sp / spans.sum())))
         out.append(PlacedSurface(name=ss.name, surface=ls, x_root=float(ss.root[0]), y_root=float(ss.root[1]),
                                  side=1 if ss.side == "right" else -1, n_span=n))
@@ -188,9 +194,11 @@ def _place(spec: BlockSpec, surfaces: list[LiftingSurface], c_ref: float, n_span
 
 def build_block(case: Case, spec: BlockSpec, c_ref: float, base_dir: Path | None, coeffs) -> BlockModel:
     where = f"blocks.{spec.name}" if case.blocks is not None else "geometry"
+    empty = not spec.surfaces
+    sspecs = [spec.mapping] if empty else spec.surfaces
     surfaces = [_lifting_surface(s, base_dir, f"{where}.surfaces.{s.name}" if case.blocks is not None else where)
-                for s in spec.surfaces]
-    placed = _place(spec, surfaces, c_ref, spec.grid.n_span)
+                for s in sspecs]
+    placed = _place(sspecs, surfaces, c_ref, spec.grid.n_span)
     bp = BlockPlanform(placed, c_ref, block=spec.name)
     faces = _face_kinds(case, spec)
     gspec = GridSpec(**spec.grid.model_dump(), quasi_2d=case.geometry.quasi_2d if case.geometry else False)
@@ -201,16 +209,22 @@ def build_block(case: Case, spec: BlockSpec, c_ref: float, base_dir: Path | None
         raise CaseError(f"{where}: the ymin face ({faces['ymin']}) lies at y_b = 0, but the lowest surface edge "
                         f"is at y_b = {bp.y_lo * c_ref:.6g}; place a root there or make ymin far field")
     z_top = _interface_plane(case, spec, c_ref) if case.blocks is not None else None
-    grid = build_sheared_grid(gspec, bp.x_le, bp.chord, bp.dx_le, bp.dchord, bp.y_hi - min(bp.y_lo, 0.0) if one else bp.y_hi - bp.y_lo,
+    open_below = faces.get("zmin") == "interface"
+    if open_below and not empty:
+        raise CaseError(f"{where}: a block whose zmin face is an interface starts at that plane and can hold no "
+                        "surface (give a mapping instead of surfaces)")
+    grid = build_sheared_grid(gspec, bp.x_le, bp.chord, bp.dx_le, bp.dchord, bp.y_hi - bp.y_lo,
                               span_faces=None if one else bp.span_faces(spec.grid.cluster_tip, clustered_unit),
-                              inboard=inboard, z_top=z_top)
+                              inboard=inboard, z_top=z_top, open_below=open_below)
+    if empty:
+        grid.surf[...] = 0
     origin = np.asarray(spec.origin, float) / c_ref
     solver = BlockSolver(grid, coeffs, faces, name=spec.name, orientation=spec.orientation, origin=origin)
-    cols = bp.surface_columns(grid.y)
+    cols = {} if empty else bp.surface_columns(grid.y)
     sections = {s.name: list(s.sections) if s.sections is not None else list(case.output.sections)
                 for s in spec.surfaces}
     return BlockModel(name=spec.name, orientation=spec.orientation, origin=origin, grid=grid, solver=solver,
-                      planform=bp, columns=cols, sections=sections)
+                      planform=bp, columns=cols, sections=sections, empty=empty)
 
 
 def _column_mask(grid: ShearedGrid, cols) -> np.ndarray:
@@ -223,9 +237,9 @@ def block_slopes(bm: BlockModel, c_ref: float) -> tuple[np.ndarray, np.ndarray]:
     """Static slopes dz+/dx, dz-/dx [ni, nj] of every surface of a block (cell averages)."""
     g = bm.grid
     up, lo = np.zeros((g.ni, g.nj)), np.zeros((g.ni, g.nj))
-    for ps in bm.planform.surfaces:
+    for ps in bm.surfaces:
         cols = bm.columns[ps.name]
-        if ps.side == 1 and ps.y_root == 0.0 and len(bm.planform.surfaces) == 1:
+        if ps.side == 1 and ps.y_root == 0.0 and len(bm.surfaces) == 1:
             u, lw = surface_slopes(g, ps.surface, c_ref)
         else:
             u, lw = _placed_slopes(g, ps, c_ref)
@@ -266,22 +280,22 @@ def surface_shape(bm: BlockModel, ps: PlacedSurface, c_ref: float, kind: str, ax
 def _motion_shapes(case: Case, blocks: list[BlockModel], c_ref: float, pivots: dict) -> list[list[Shape]]:
     """One shape per block for the case's motion (a single generalised coordinate)."""
     m = case.run.motion
-    all_names = [ps.name for bm in blocks for ps in bm.planform.surfaces]
+    all_names = [ps.name for bm in blocks for ps in bm.surfaces]
     chosen = m.surfaces if m.surfaces is not None else all_names
     unknown = [n for n in chosen if n not in all_names]
     if unknown:
         raise CaseError(f"run.motion.surfaces: unknown surface(s) {unknown}; defined: {all_names}")
     if m.kind == "control":
-        owners = [(bm, ps) for bm in blocks for ps in bm.planform.surfaces
+        owners = [(bm, ps) for bm in blocks for ps in bm.surfaces
                   if m.control in [c.name for c in ps.surface.control_surfaces]]
         if not owners:
-            names = [c.name for bm in blocks for ps in bm.planform.surfaces for c in ps.surface.control_surfaces]
+            names = [c.name for bm in blocks for ps in bm.surfaces for c in ps.surface.control_surfaces]
             raise CaseError(f"run.motion.control: '{m.control}' is not a control surface; defined: {names}")
     shapes = []
     for bm in blocks:
         g = bm.grid
         h, slope = np.zeros((g.ni, g.nj)), np.zeros((g.ni, g.nj))
-        for ps in bm.planform.surfaces:
+        for ps in bm.surfaces:
             if m.kind == "control":
                 if m.control not in [c.name for c in ps.surface.control_surfaces]:
                     continue
@@ -352,6 +366,8 @@ def _check_layout(case: Case, blocks: list[BlockModel], interfaces: list[Interfa
         for bm in blocks:
             g = bm.grid
             wing = g.surf == WING
+            if not wing.any():
+                continue
             x = g.x_nodes()[wing]
             yb = np.broadcast_to(g.y[None, :], wing.shape)[wing]
             pts = to_global(bm.orientation, np.column_stack((x, yb, np.zeros_like(x)))) + bm.origin
@@ -449,7 +465,7 @@ def surface_loads(res: RunResult, block_loads: list[Loads]) -> dict:
         dA = g.b_n[None, :] * g.dxi[:, None] * g.dy[None, :]
         dcp = np.where(g.surf == WING, L.cp_lo - L.cp_up, 0.0)
         sl = slice(g.i_le, g.i_te + 1)
-        for ps in bm.planform.surfaces:
+        for ps in bm.surfaces:
             cols = bm.columns[ps.name]
             d = dcp[:, cols] * dA[:, cols]
             pts = np.stack(np.broadcast_arrays(x[:, cols], g.y[None, cols], 0.0), axis=-1)

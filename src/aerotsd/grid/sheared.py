@@ -193,7 +193,7 @@ def _blend_chord(y, s, c_s, dc_s, L, c_far=1.0):
 
 def build_sheared_grid(spec: GridSpec, x_le, chord, dx_le, dchord, semispan: float, *,
                        span_faces: np.ndarray | None = None, inboard: float = 0.0,
-                       z_top: float | None = None) -> ShearedGrid:
+                       z_top: float | None = None, open_below: bool = False) -> ShearedGrid:
     """Build a sheared grid around the lifting surfaces of one block.
 
     ``x_le, chord, dx_le, dchord`` are vectorised callables of y on the surface span, all in root
@@ -206,6 +206,8 @@ def build_sheared_grid(spec: GridSpec, x_le, chord, dx_le, dchord, semispan: flo
     (default: the larger of the end chord and 0.3 times the span); the chord of the mapping tends
     to the root chord far outboard. ``z_top``: the zmax face at this height (an interface plane
     above the surface, root chords) instead of the symmetric far field ``spec.z_far``.
+    ``open_below``: the block starts at its zmin face z = 0 (an interface plane below it) and
+    holds no surface (its mean-plane index is a placeholder).
     """
     spec.check()
     if semispan <= 0:
@@ -229,14 +231,16 @@ def build_sheared_grid(spec: GridSpec, x_le, chord, dx_le, dchord, semispan: flo
     # normal faces: symmetric about z = 0, or cut at an interface plane z_top above it
     wz = geometric_extension(spec.dz0, spec.z_far, spec.stretch_z)
     zup = np.concatenate(([0.0], np.cumsum(wz)))
-    if z_top is None:
+    if open_below:
+        z_f = zup
+    elif z_top is None:
         z_f = np.concatenate((-zup[::-1], zup[1:]))
     else:
         if not 2.0 * spec.dz0 < z_top < spec.z_far:
             raise GridError("z_top", f"the interface plane must lie between 2 dz0 and z_far, got {z_top}")
         wt = geometric_extension(spec.dz0, z_top, spec.stretch_z)
         z_f = np.concatenate((-zup[::-1], np.cumsum(wt)))
-    kc = wz.size
+    kc = 2 if open_below else wz.size
 
     def end(y0):
         yy = np.array([y0])
@@ -274,8 +278,9 @@ def build_sheared_grid(spec: GridSpec, x_le, chord, dx_le, dchord, semispan: flo
     j0 = int(np.searchsorted(y_f, y_lo))
     j_tip = ycore.size - 1
     surf = np.zeros((ni, nj), dtype=np.int8)
-    surf[i_le : i_te + 1, j0 : j0 + j_tip] = WING
-    surf[i_te + 1 :, j0 : j0 + j_tip] = WAKE
+    if not open_below:
+        surf[i_le : i_te + 1, j0 : j0 + j_tip] = WING
+        surf[i_te + 1 :, j0 : j0 + j_tip] = WAKE
     return ShearedGrid(xi_f=xi_f, y_f=y_f, z_f=z_f, a_f=a_f, b_f=b_f, da_f=da_f, db_f=db_f,
                        a_n=a_n, b_n=b_n, semispan=span, i_le=i_le, i_te=i_te, j_tip=j_tip, kc=kc,
                        surf=surf, shear_length=spec.shear_length, j0=j0)

@@ -121,7 +121,10 @@ class BlockSpec(_Model):
     orientation: Literal["horizontal", "vertical"] = "horizontal"
     origin: tuple[float, float, float] = Field((0.0, 0.0, 0.0), description="global position of the block "
                                                                             "origin (case length units)")
-    surfaces: list[SurfaceSpec] = Field(min_length=1)
+    surfaces: list[SurfaceSpec] = Field([], description="lifting surfaces in the block's plane (none: an "
+                                                         "empty block, whose grid follows `mapping`)")
+    mapping: SurfaceSpec | None = Field(None, description="empty block: the planform its sheared grid follows "
+                                                          "(no surface is made of it)")
     grid: Grid = Grid()
     faces: dict[FaceName, Literal["farfield", "symmetry", "antisymmetry", "interface"]] = {}
     y_inboard: float | None = Field(None, ge=0.0, description="far-field extension below the lowest surface "
@@ -134,6 +137,12 @@ class BlockSpec(_Model):
         if not v or "." in v or "/" in v:
             raise ValueError("must be a non-empty name without '.' or '/'")
         return v
+
+    @model_validator(mode="after")
+    def _surfaces_or_mapping(self):
+        if bool(self.surfaces) == (self.mapping is not None):
+            raise ValueError(f"block '{self.name}': give surfaces, or (an empty block) a mapping, not both or neither")
+        return self
 
 
 class InterfaceSpec(_Model):

@@ -239,6 +239,25 @@ def outward_normal(solver, face: str) -> np.ndarray:
     return to_global(solver.orientation, n)
 
 
+def _donor_mirrors(donor, donor_face: str) -> list:
+    """(plane index axis, high end, sign, global axis, face coordinate) of each symmetry or
+    antisymmetry face of ``donor`` bordering the node plane next to ``donor_face``."""
+    from ..tsd.solver import FACES
+
+    axis_d, _ = AXIS_OF_FACE[donor_face]
+    out = []
+    for pos, a in enumerate(b for b in range(3) if b != axis_d):
+        if a == 0:
+            continue
+        for hi in (0, 1):
+            name = FACES[2 * a + hi]
+            kind = donor.faces[name]
+            if kind in ("symmetry", "antisymmetry"):
+                k = int(np.argmax(np.abs(to_global(donor.orientation, np.eye(3)[a]))))
+                out.append((pos, hi, 1.0 if kind == "symmetry" else -1.0, k, face_position(donor, name)))
+    return out
+
+
 class Interface:
     """Fill ``receiver``'s ghost plane on ``face`` from ``donor``'s nodes next to ``donor_face``.
 
@@ -263,6 +282,9 @@ class Interface:
         plane_d = face_plane(donor, donor_face)
         align_ghost(receiver, face, float(np.mean(plane_d[..., ax])))
         plane_r = face_plane(receiver, face, ghost=True)
+        # a symmetry face of the donor next to the plane: its mirror image extends the donor plane
+        self._mirrors = _donor_mirrors(donor, donor_face)
+        plane_d = self._extend(plane_d, coordinates=True)
         ur, vr = plane_r[..., inplane[0]], plane_r[..., inplane[1]]
         ud, vd = plane_d[..., inplane[0]], plane_d[..., inplane[1]]
         self.points = (ur, vr)
@@ -279,6 +301,19 @@ class Interface:
     def covered(self) -> float:
         return float(self.transfer.mask.mean())
 
+    def _extend(self, a: np.ndarray, coordinates: bool = False) -> np.ndarray:
+        """Donor plane data (values, or global coordinates [..., 3]) with two mirrored rows added
+        beyond each symmetry (antisymmetry) face of the donor that borders the plane."""
+        for pos, hi, sign, k, f in self._mirrors:
+            rows = np.take(a, [-1, -2] if hi else [1, 0], axis=pos)
+            if coordinates:
+                rows = rows.copy()
+                rows[..., k] = 2.0 * f - rows[..., k]
+            else:
+                rows = sign * rows
+            a = np.concatenate((a, rows) if hi else (rows, a), axis=pos)
+        return a
+
     def exchange(self) -> None:
-        self.receiver.set_ghost(self.face, self.transfer(face_values(self.donor, self.donor_face)),
+        self.receiver.set_ghost(self.face, self.transfer(self._extend(face_values(self.donor, self.donor_face))),
                                 self.transfer.mask)
