@@ -38,3 +38,30 @@ def test_interface_ghost_plane_reproduces_the_undivided_block():
     scale = np.abs(whole.Fx).max()
     assert np.abs(R_part - R_whole[:, :, :K]).max() <= 1e-12 * scale / g.dz.min()
     assert np.abs(R_whole[:, :, :K]).max() > 0          # not trivially zero
+
+
+def test_uncovered_interface_face_is_far_field():
+    """Where the neighbour does not cover an interface face, the face is far field: a top face
+    marked interface but covered nowhere gives the far-field face's residual and AF update, node
+    for node (round-off), on a sheared tapered block at M = 0.8 (the far-field face path is
+    itself checked against the NumPy twin in test_tsd_reference.py)."""
+    spec = GridSpec(n_chord=10, n_span=5, x_upstream=3, x_downstream=4, z_far=3, dz0=0.05, y_outboard=1.0)
+    g = build_sheared_grid(spec, lambda y: 0.5 * y, lambda y: 1 - 0.3 * y, lambda y: 0.5 + 0 * y,
+                           lambda y: -0.3 + 0 * y, 1.2)
+    far = BlockSolver(g, nasa_ames(0.8))
+    itf = BlockSolver(g, nasa_ames(0.8), {"zmax": "interface", "ymax": "interface"})
+    slope = np.where(g.surf == 1, 0.04 * (1 - 2 * g.xi[:, None]), 0.0)
+    solve_steady(far, SurfaceCondition(g, slope, -slope, np.radians(1.0)), SteadyControls(max_iter=60))
+    itf.phi_p[...] = far.phi_p
+    itf.gam[...], itf.wup[...], itf.wlo[...] = far.gam, far.wup, far.wlo
+    itf.set_ghost("zmax", np.full((g.ni, g.nj), 7.0), np.zeros((g.ni, g.nj), bool))
+    itf.set_ghost("ymax", np.full((g.ni, g.nk), 7.0), np.zeros((g.ni, g.nk), bool))
+    sch = TIME_SCHEMES[2]
+    for s in (far, itf):
+        s.reset_history()
+    Ra = far.compute_residual(0.2, sch, steady=False).copy()
+    Rb = itf.compute_residual(0.2, sch, steady=False).copy()
+    assert np.abs(Rb - Ra).max() <= 1e-13 * np.abs(Ra).max() and np.abs(Ra).max() > 0
+    da = far.solve_factored(0.2, sch).copy()
+    db = itf.solve_factored(0.2, sch)
+    assert np.abs(db - da).max() <= 1e-13 * np.abs(da).max()

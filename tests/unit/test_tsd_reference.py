@@ -146,5 +146,6 @@ def test_each_sweep(grid, mach, time, faces):
     K.eta_sweep(w, sv.Qy, sv.sy0, sv.sy1, g.dy, g.J_n, sfac)
     assert rel(w, solve(Ly, b)) <= RTOL
     w = b.copy()
-    K.zeta_sweep(w, g.z_p, g.dz, g.J_n, sfac, g.kc, g.surf, sv.gkap, c.mach, sv.kind[4], sv.kind[5], ct0_dt)
+    K.zeta_sweep(w, g.z_p, g.dz, g.J_n, sfac, g.kc, g.surf, sv.gkap, c.mach, sv.kind[4], sv.kind[5],
+                 sv.ff["zmin"], sv.ff["zmax"], ct0_dt)
     assert rel(w, solve(Lz, b)) <= RTOL

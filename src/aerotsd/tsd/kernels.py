@@ -150,11 +150,13 @@ def x_fluxes(phi_p, phit_p, xi_p, y_p, J_x, xiy_x, E, F, G, H, B, mach, kind0, k
 
 
 @nb.njit(**_JIT)
-def y_fluxes(phi_p, phit_p, xi_p, y_p, J_y, xiy_y, H, mach, kind0, kind1, ct0_dt, Fy, Qy, sy0, sy1):
+def y_fluxes(phi_p, phit_p, xi_p, y_p, J_y, xiy_y, H, mach, kind0, kind1, ff0, ff1, ct0_dt, Fy, Qy, sy0, sy1):
     """Spanwise fluxes F2^ = phi_y (1 + H phi_x)/J at eta faces, and Jacobian coefficients.
 
     J_y[ni, nj+1]: J at the eta faces. Out: Fy[ni, nj+1, nk]; Qy[ni, nj+1, nk] = (1 + H phi_x)/(J h); sy0, sy1[ni, nk].
     phi_xi at a face is the mean of the central differences at its two nodes.
+    ff0, ff1[ni, nk] (int8): 1 where an interface face is not covered by its neighbour, treated
+    there as far field.
     """
     ni = phi_p.shape[0] - 2
     nj = phi_p.shape[1] - 2
@@ -177,7 +179,7 @@ def y_fluxes(phi_p, phit_p, xi_p, y_p, J_y, xiy_y, H, mach, kind0, kind1, ct0_dt
                 flux = (xy * pxi + pe) * q
                 Qy[i, g, k] = q / h
                 if g == 0:
-                    if kind0 == FARFIELD:
+                    if kind0 == FARFIELD or ff0[i, k]:
                         # -phi_y + M (phi_t + phi_x) = 0 on an outer face facing -y
                         flux = mach * (phit_p[i + 1, 1, k + 1] + J * pxR) / J
                         sy0[i, k] = mach * ct0_dt / J
@@ -187,7 +189,7 @@ def y_fluxes(phi_p, phit_p, xi_p, y_p, J_y, xiy_y, H, mach, kind0, kind1, ct0_dt
                             flux = 0.0  # phi_y = 0 exactly (a mirror ghost alone gives phi_eta = 0)
                     Qy[i, g, k] = 0.0
                 elif g == nj:
-                    if kind1 == FARFIELD:
+                    if kind1 == FARFIELD or ff1[i, k]:
                         flux = -mach * (phit_p[i + 1, nj, k + 1] + J * pxL) / J
                         sy1[i, k] = -mach * ct0_dt / J
                     else:
@@ -217,12 +219,13 @@ def _z_flux(phi_p, phit_p, xi_p, z_p, J, i, j, kf, nk, kc, surf_ij, gam_ij, wup,
 
 
 @nb.njit(**_JIT)
-def residual(phi_p, phit_p, phitt_p, Fx, Fy, xi_p, z_p, dxi, dy, dz, J_n, A, mach, kz0, kz1, kc,
+def residual(phi_p, phit_p, phitt_p, Fx, Fy, xi_p, z_p, dxi, dy, dz, J_n, A, mach, kz0_, kz1_, ffz0, ffz1, kc,
              surf, gam, wup, wlo, R):
     """Residual R[ni, nj, nk] of the TSD equation (time terms included through phi_t, phi_tt).
 
     surf[ni, nj] (OPEN/WING/WAKE), gam[ni, nj] wake jump, wup/wlo[ni, nj] prescribed
     phi_z = f_x + f_t on the upper/lower side of the mean plane (notes §5.1).
+    ffz0, ffz1[ni, nj] (int8): 1 where an interface z face is not covered (far field there).
     """
     ni, nj, nk = R.shape
     for i in prange(ni):
@@ -233,6 +236,8 @@ def residual(phi_p, phit_p, phitt_p, Fx, Fy, xi_p, z_p, dxi, dy, dz, J_n, A, mac
             gij = gam[i, j]
             wu = wup[i, j]
             wl = wlo[i, j]
+            kz0 = FARFIELD if ffz0[i, j] else kz0_
+            kz1 = FARFIELD if ffz1[i, j] else kz1_
             fbot = _z_flux(phi_p, phit_p, xi_p, z_p, J, i, j, 0, nk, kc, sij, gij, wu, wl, True,
                            mach, kz0, kz1, rdx)
             for k in range(nk):
@@ -336,7 +341,7 @@ def eta_sweep(rhs, Qy, sy0, sy1, dy, J_n, sfac):
 
 
 @nb.njit(**_JIT)
-def zeta_sweep(rhs, z_p, dz, J_n, sfac, kc, surf, gkap, mach, kz0, kz1, ct0_dt):
+def zeta_sweep(rhs, z_p, dz, J_n, sfac, kc, surf, gkap, mach, kz0_, kz1_, ffz0, ffz1, ct0_dt):
     """Solve L_zeta x = rhs along every zeta line in place; the wing cut decouples the sides.
 
     The wake jump enters implicitly: on a WAKE column, Gamma = kappa * (upstream Gamma), ending
@@ -358,6 +363,8 @@ def zeta_sweep(rhs, z_p, dz, J_n, sfac, kc, surf, gkap, mach, kz0, kz1, ct0_dt):
             J = J_n[i, j]
             s = J * sfac
             sij = surf[i, j]
+            kz0 = FARFIELD if ffz0[i, j] else kz0_
+            kz1 = FARFIELD if ffz1[i, j] else kz1_
             if sij == WAKE:
                 dgam *= gkap[i, j]
                 qc = 1.0 / ((z_p[kc + 1] - z_p[kc]) * J)

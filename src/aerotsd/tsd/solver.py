@@ -102,6 +102,8 @@ class BlockSolver:
         # ghost planes of interface faces, filled from outside (multiblock exchange)
         self.ghost = {f: None for f in FACES if default[f] == "interface"}
         self.ghost_mask = {f: None for f in self.ghost}   # False: not covered, far field there
+        # per-node far-field flags of the y and z faces (int8; 1 on uncovered interface nodes)
+        self.ff = {f: np.zeros((ni, nk) if f[0] == "y" else (ni, nj), dtype=np.int8) for f in FACES[2:]}
         self.step_count = 0
 
     # ---- state access ---------------------------------------------------------------------
@@ -123,6 +125,7 @@ class BlockSolver:
             raise ValueError(f"block '{self.name}': face {face} is not an interface face")
         self.ghost[face] = np.asarray(values, dtype=float)
         self.ghost_mask[face] = None if mask is None or np.all(mask) else np.asarray(mask, bool)
+        self.ff[face][...] = 0 if self.ghost_mask[face] is None else ~self.ghost_mask[face]
 
     def get_state(self):
         """A copy of the iterated state (potential with ghosts, wake jump)."""
@@ -180,10 +183,10 @@ class BlockSolver:
                     mask = self.ghost_mask[FACES[face_id]]
                     if mask is None:
                         p[tuple(inner)] = gh
-                    else:       # uncovered part of the face: a plane with phi_n = 0 (mirror ghost)
-                        ib = list(inner)
-                        ib[axis] = b
-                        p[tuple(inner)] = np.where(mask, gh, p[tuple(ib)])
+                    else:       # uncovered part of the face: far field (extrapolated ghost, far-field fluxes)
+                        ib, ib2 = list(inner), list(inner)
+                        ib[axis], ib2[axis] = b, b2
+                        p[tuple(inner)] = np.where(mask, gh, 2.0 * p[tuple(ib)] - p[tuple(ib2)])
                     # edges of the ghost plane: extrapolated from it
                 else:
                     p[sl] = 2.0 * p[sb] - p[sb2]
@@ -231,11 +234,12 @@ class BlockSolver:
         K.x_fluxes(self.phi_p, self.phit_p, g.xi_p, g.y_p, g.J_x, g.xiy_x, c.E, c.F, c.G, c.H, c.B,
                    c.mach, kd[0], kd[1], ct0_dt, self.cartesian_switch, self.Fx, self.Px, self.Mx, self.Wx,
                    self.sx0, self.sx1)
+        ff = self.ff
         K.y_fluxes(self.phi_p, self.phit_p, g.xi_p, g.y_p, g.J_y, g.xiy_y, c.H, c.mach, kd[2], kd[3],
-                   ct0_dt, self.Fy, self.Qy, self.sy0, self.sy1)
+                   ff["ymin"], ff["ymax"], ct0_dt, self.Fy, self.Qy, self.sy0, self.sy1)
         K.residual(self.phi_p, self.phit_p, self.phitt_p, self.Fx, self.Fy, g.xi_p, g.z_p, g.dxi, g.dy,
-                   g.dz, g.J_n, c.A, c.mach, kd[4], kd[5], g.kc, g.surf, self.gam, self.wup, self.wlo,
-                   self.R)
+                   g.dz, g.J_n, c.A, c.mach, kd[4], kd[5], ff["zmin"], ff["zmax"], g.kc, g.surf, self.gam,
+                   self.wup, self.wlo, self.R)
         return self.R
 
     def solve_factored(self, dt: float, scheme: TimeScheme, tau: float | None = None) -> np.ndarray:
@@ -252,7 +256,8 @@ class BlockSolver:
         K.scaled_copy(self.R, g.J_n, sfac, w)   # s R; s varies along xi lines off the chord
         # zeta first: with the wing/wake cut's abrupt change of z-coupling at the trailing edge,
         # the order xi-eta-zeta leaves a factorisation error that grows an odd-even TE mode.
-        K.zeta_sweep(w, g.z_p, g.dz, g.J_n, sfac, g.kc, g.surf, self.gkap, c.mach, self.kind[4], self.kind[5], ct0_dt)
+        K.zeta_sweep(w, g.z_p, g.dz, g.J_n, sfac, g.kc, g.surf, self.gkap, c.mach, self.kind[4], self.kind[5],
+                     self.ff["zmin"], self.ff["zmax"], ct0_dt)
         K.xi_sweep(w, self.Px, self.Mx, self.Wx, self.sx0, self.sx1, g.dxi, g.J_n, sfac, Bt)
         K.eta_sweep(w, self.Qy, self.sy0, self.sy1, g.dy, g.J_n, sfac)
         return w

@@ -1,0 +1,88 @@
+"""Multiblock cases: one schema for one block or many; bad layouts are errors naming the block
+and face before any iteration (issue 10, "Bad input")."""
+
+import copy
+
+import numpy as np
+import pytest
+import yaml
+
+from aerotsd.io.case import Case, CaseError
+from aerotsd.run import prepare
+
+GRID = dict(n_chord=8, x_upstream=3.0, x_downstream=4.0, z_far=3.0, dz0=0.04, y_outboard=1.0,
+            stretch_x=1.3, stretch_y=1.3, stretch_z=1.3)
+HT = dict(planform=dict(aspect_ratio=2.42, taper_ratio=0.2, sweep_le_deg=45.0), section="biconvex 5%", n_span=3)
+
+
+def _tail(**over):
+    d = dict(
+        name="t", flow=dict(mach=0.8),
+        blocks=[
+            dict(name="horizontal", surfaces=[
+                dict(HT, name="ht_left", root=[0.0, -0.2], side="left", pivot=0.5),
+                dict(name="hfus", planform=dict(root_chord=1.0, tip_chord=1.0, semispan=0.4), root=[0.0, -0.2], n_span=2),
+                dict(HT, name="ht_right", root=[0.0, 0.2], pivot=0.5)],
+                grid=GRID, faces=dict(ymin="farfield")),
+            dict(name="vertical", orientation="vertical", origin=[0.0, 0.0, 0.15], surfaces=[
+                dict(name="vfus", planform=dict(root_chord=1.2, tip_chord=1.2, semispan=0.2), root=[-0.33, 0.0], n_span=2),
+                dict(name="fin", planform=dict(aspect_ratio=2.63, taper_ratio=0.3, sweep_le_deg=43.0, root_chord=1.2),
+                     section="biconvex 5%", root=[-0.33, 0.2], n_span=3,
+                     control_surfaces=[dict(name="rudder", hinge_fraction=0.75, y_start=0.05, y_end=0.87)])],
+                grid=dict(GRID, x_upstream=4.0, x_downstream=5.0, z_far=2.5))],
+        interfaces=[dict(faces=["horizontal.zmax", "vertical.ymin"])])
+    d.update(over)
+    return d
+
+
+def test_tail_layout_builds_with_the_seed_methods():
+    res = prepare(Case.model_validate(_tail()))
+    assert [i.method for i in res.interfaces] == ["akima760", "akima526-index"]
+    # the interface plane is one plane: each ghost plane sits on the other block's first node plane
+    h, v = (b.solver for b in res.blocks)
+    assert h.grid.z_f[-1] == pytest.approx(0.15, abs=1e-12)
+    assert h.grid.z_p[-1] == pytest.approx(0.15 + v.grid.y[0], abs=1e-12)
+    assert v.grid.y_p[0] == pytest.approx(h.grid.z[-1] - 0.15, abs=1e-12)
+    # 526 weights bounded: every receiver inside the donor plane (1 for a convex combination)
+    assert res.interfaces[1].transfer.amplification < 2.0
+    # symmetric layout: mirrored span faces, so left and right columns match exactly
+    y = h.grid.y
+    assert np.array_equal(y, -y[::-1])
+    cols = res.blocks[0].columns
+    assert np.array_equal(y[cols["ht_left"]], -y[cols["ht_right"]][::-1])
+    # a vertical surface's incidence is the sideslip
+    side = Case.model_validate(_tail(flow=dict(mach=0.8, beta_deg=2.0)))
+    bc = prepare(side).blocks[1].bc
+    assert bc.base_up[bc.grid.surf == 1].mean() == pytest.approx(-np.radians(2.0), rel=1e-9)
+
+
+def test_single_wing_case_is_the_one_block_shorthand():
+    d = dict(name="w", flow=dict(mach=0.5), geometry=dict(planform="agard445"), grid=GRID)
+    res = prepare(Case.model_validate(d))
+    assert len(res.blocks) == 1 and res.solver is res.blocks[0].solver and res.grid.j0 == 0
+
+
+@pytest.mark.parametrize("mutate, message", [
+    (lambda d: d["interfaces"][0].update(faces=["horizontal.zmax", "vertical.ymax"]), "do not face each other"),
+    (lambda d: d["blocks"][1].update(origin=[40.0, 0.0, 0.15]), "donor's node plane"),
+    (lambda d: d["blocks"][1].update(origin=[0.0, 0.0, -0.15]), "overlap"),
+    (lambda d: d["blocks"][0]["surfaces"][1].update(root=[0.0, -0.15]), "must adjoin"),
+    (lambda d: d["blocks"][0]["surfaces"][1].update(planform=dict(root_chord=0.9, tip_chord=0.9, semispan=0.4)),
+     "continuous"),
+    (lambda d: d["blocks"][1]["surfaces"][0].update(root=[-0.33, 0.1]), "lowest surface edge"),
+    (lambda d: d["blocks"][0]["faces"].update(zmax="farfield"), "interface"),
+    (lambda d: d.update(interfaces=[dict(faces=["horizontal.zmax", "nose.ymin"])]), "no block named 'nose'"),
+])
+def test_bad_layouts_are_errors_naming_block_and_face(mutate, message):
+    d = copy.deepcopy(_tail())
+    mutate(d)
+    with pytest.raises((CaseError, ValueError)) as exc:
+        prepare(Case.model_validate(d))
+    assert message in str(exc.value)
+
+
+def test_example_tail_cases_validate():
+    from pathlib import Path
+    root = Path(__file__).resolve().parents[2] / "examples" / "tail"
+    for p in sorted(root.glob("*.yaml")):
+        Case.model_validate(yaml.safe_load(p.read_text()))

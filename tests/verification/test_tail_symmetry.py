@@ -1,0 +1,53 @@
+"""Issue 10, acceptance 3: symmetry of the horizontal + vertical tail at alpha = beta = 0.
+
+The tail is symmetric about the fin's plane y = 0 (mirrored span faces in the horizontal block,
+a vertical block symmetric in z_b = -y), so left and right horizontal tails and the fin's two
+sides must carry the same Cp to round-off (1e-10 of the peak: the sweeps do not visit mirror
+nodes in mirror order, so the iterates agree to accumulated round-off, not bit for bit). The
+fin's interference makes the upper and lower horizontal-tail Cp differ (reported); without the
+vertical block the biconvex tails at zero incidence have upper = lower Cp to round-off.
+A coarse version of examples/tail/steady_M090.yaml (M = 0.90).
+"""
+
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from aerotsd.io.case import Case
+from aerotsd.run import execute, prepare
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def coarse_tail(mach=0.9, vertical=True):
+    d = yaml.safe_load((ROOT / "examples" / "tail" / "steady_M090.yaml").read_text())
+    if not vertical:
+        d["blocks"], d["interfaces"] = d["blocks"][:1], []
+    for b in d["blocks"]:
+        b["grid"].update(n_chord=16, stretch_x=1.25, stretch_y=1.25, stretch_z=1.25)
+        for s in b["surfaces"]:
+            s["n_span"] = max(2, s["n_span"] // 2)
+    d["flow"]["mach"] = mach
+    return Case.model_validate(d)
+
+
+def test_tail_symmetry_and_interference():
+    res = execute(prepare(coarse_tail()))
+    assert res.error is None and res.steady.converged
+    L = res.surface_loads
+    left, right, fin = L["ht_left"], L["ht_right"], L["fin"]
+    peak = np.abs(right.cp_pos).max()
+    # left columns run tip -> root, right root -> tip
+    assert np.abs(left.cp_pos[:, ::-1] - right.cp_pos).max() <= 1e-10 * peak
+    assert np.abs(left.cp_neg[:, ::-1] - right.cp_neg).max() <= 1e-10 * peak
+    assert np.abs(fin.cp_pos - fin.cp_neg).max() <= 1e-10 * np.abs(fin.cp_pos).max()
+    assert abs(fin.force[1]) <= 1e-10 * fin.area and abs(sum(s.rolling_moment for s in L.values())) <= 1e-10
+    interference = np.abs(right.cp_pos - right.cp_neg).max()
+    print(f"upper - lower horizontal-tail Cp: max {interference:.4f} (peak |Cp| {peak:.3f})")
+    assert interference > 1e-3 * peak          # the fin's interference is seen
+
+    alone = execute(prepare(coarse_tail(vertical=False)))
+    assert alone.steady.converged
+    r = alone.surface_loads["ht_right"]
+    assert np.abs(r.cp_pos - r.cp_neg).max() <= 1e-10 * np.abs(r.cp_pos).max()
