@@ -61,4 +61,4 @@ interfaces:
   - {faces: [horizontal.zmax, vertical.ymin]}
 run:
   kind: steady
-  steady: {max_iter: 3000, tol: 1.0e-5}
+  steady: {method: time, time_step: 0.5, max_iter: 12000, tol: 1.0e-5}

@@ -40,6 +40,9 @@ def plot_sections(grid, cp_up, cp_lo, fractions, title, ylabel, path: Path, inve
 
 def plot_case(res, outdir: Path) -> list[Path]:
     case = res.case
+    if case.blocks is not None:     # a configuration: every surface of every block
+        from .multiblock import plot_multiblock
+        return plot_multiblock(res, outdir)
     fr = case.output.sections if not case.geometry.quasi_2d else [0.5]
     paths = []
     L = res.steady_loads
