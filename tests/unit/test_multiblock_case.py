@@ -23,7 +23,7 @@ def _tail(**over):
                 dict(HT, name="ht_left", root=[0.0, -0.2], side="left", pivot=0.5),
                 dict(name="hfus", planform=dict(root_chord=1.0, tip_chord=1.0, semispan=0.4), root=[0.0, -0.2], n_span=2),
                 dict(HT, name="ht_right", root=[0.0, 0.2], pivot=0.5)],
-                grid=GRID, faces=dict(ymin="farfield")),
+                grid=dict(GRID, x_upstream=6.0, x_downstream=7.0, y_outboard=2.0), faces=dict(ymin="farfield")),
             dict(name="vertical", orientation="vertical", origin=[0.0, 0.0, 0.15], surfaces=[
                 dict(name="vfus", planform=dict(root_chord=1.2, tip_chord=1.2, semispan=0.2), root=[-0.33, 0.0], n_span=2),
                 dict(name="fin", planform=dict(aspect_ratio=2.63, taper_ratio=0.3, sweep_le_deg=43.0, root_chord=1.2),
@@ -53,7 +53,10 @@ def test_tail_layout_builds_with_the_seed_methods():
     # a vertical surface's incidence is the sideslip
     side = Case.model_validate(_tail(flow=dict(mach=0.8, beta_deg=2.0)))
     bc = prepare(side).blocks[1].bc
-    assert bc.base_up[bc.grid.surf == 1].mean() == pytest.approx(-np.radians(2.0), rel=1e-9)
+    on = bc.grid.surf == 1
+    d = (bc.base_up - res.blocks[1].bc.base_up)[on]
+    assert np.allclose(d, -np.radians(2.0), rtol=1e-12)          # fin: incidence = beta
+    assert np.array_equal(prepare(side).blocks[0].bc.base_up, res.blocks[0].bc.base_up)   # tails: none
 
 
 def test_single_wing_case_is_the_one_block_shorthand():
@@ -63,13 +66,15 @@ def test_single_wing_case_is_the_one_block_shorthand():
 
 
 @pytest.mark.parametrize("mutate, message", [
-    (lambda d: d["interfaces"][0].update(faces=["horizontal.zmax", "vertical.ymax"]), "do not face each other"),
+    (lambda d: d["interfaces"][0].update(faces=["horizontal.zmax", "vertical.ymax"]), "vertical.ymax"),
     (lambda d: d["blocks"][1].update(origin=[40.0, 0.0, 0.15]), "donor's node plane"),
-    (lambda d: d["blocks"][1].update(origin=[0.0, 0.0, -0.15]), "overlap"),
+    (lambda d: d.update(blocks=[d["blocks"][0], dict(d["blocks"][0], name="twin", origin=[0.5, 0.0, 0.3], surfaces=[
+        dict(s, name=s["name"] + "_2") for s in d["blocks"][0]["surfaces"]])], interfaces=[]), "overlap"),
     (lambda d: d["blocks"][0]["surfaces"][1].update(root=[0.0, -0.15]), "must adjoin"),
     (lambda d: d["blocks"][0]["surfaces"][1].update(planform=dict(root_chord=0.9, tip_chord=0.9, semispan=0.4)),
      "continuous"),
-    (lambda d: d["blocks"][1]["surfaces"][0].update(root=[-0.33, 0.1]), "lowest surface edge"),
+    (lambda d: [d["blocks"][1]["surfaces"][k].update(root=[-0.33, r]) for k, r in ((0, 0.1), (1, 0.3))],
+     "lowest surface edge"),
     (lambda d: d["blocks"][0]["faces"].update(zmax="farfield"), "interface"),
     (lambda d: d.update(interfaces=[dict(faces=["horizontal.zmax", "nose.ymin"])]), "no block named 'nose'"),
 ])
@@ -86,3 +91,11 @@ def test_example_tail_cases_validate():
     root = Path(__file__).resolve().parents[2] / "examples" / "tail"
     for p in sorted(root.glob("*.yaml")):
         Case.model_validate(yaml.safe_load(p.read_text()))
+
+
+def test_interface_faces_must_face_each_other():
+    from aerotsd.multiblock.interface import Interface, InterfaceError
+    res = prepare(Case.model_validate(_tail()))
+    h, v = (b.solver for b in res.blocks)
+    with pytest.raises(InterfaceError, match="do not face each other"):
+        Interface(h, "zmax", v, "ymax")
