@@ -1,10 +1,48 @@
-"""Command line: thin sub-commands over the library (`aerotsd run|bench|modes`)."""
+"""Command line: thin sub-commands over the library (`aerotsd run|bench|modes|flutter|info`)."""
 
 from __future__ import annotations
 
 import argparse
+import errno
+import shutil
 import sys
+import tempfile
 from pathlib import Path
+
+#: exit status of an output that cannot be written (folder not writable, disk full)
+RC_OUTPUT = 4
+
+
+class OutputError(OSError):
+    """The output folder cannot be created or written; the message says which and why."""
+
+
+def check_output_folder(out: Path, need_bytes: int = 0) -> None:
+    """Create ``out`` and write a probe file in it, and check ``need_bytes`` are free, before any work."""
+    made = [p for p in [out, *out.parents] if not p.exists()]
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        with tempfile.NamedTemporaryFile(dir=out, prefix=".aerotsd_probe_"):
+            pass
+        free = shutil.disk_usage(out).free
+    except OSError as exc:
+        raise OutputError(f"output folder {out}: cannot be written ({exc.strerror or exc}); choose another "
+                          "with -o") from None
+    finally:
+        for p in made:          # leave no folder behind: a case that fails in set-up writes nothing
+            try:
+                p.rmdir()
+            except OSError:
+                pass
+    if free < need_bytes:
+        raise OutputError(f"output folder {out}: {free / 2**20:.1f} MiB free, the results need about "
+                          f"{need_bytes / 2**20:.1f} MiB; free space or choose another folder with -o")
+
+
+def _write_failure(exc: OSError, out: Path, kept: str) -> int:
+    why = "disk full" if exc.errno in (errno.ENOSPC, errno.EDQUOT, errno.EFBIG) else "write failed"
+    print(f"error: output {why}: {exc}\n{kept}", file=sys.stderr)
+    return RC_OUTPUT
 
 
 def _run(args) -> int:
@@ -13,12 +51,36 @@ def _run(args) -> int:
 
     case, base = load_case(args.case)
     out = Path(args.output) if args.output else Path(case.name)
-    res = run_case(case, base, out, log=None if args.quiet else print)
+    g = case.grid
+    # phi, grid and Cp arrays (float64) with a margin: a full disk is found before any work
+    nodes = (2 * g.n_chord + 40) * (g.n_span + 20) * 80
+    check_output_folder(out, need_bytes=8 * nodes * (6 if args.vtk else 2))
+    try:
+        res = run_case(case, base, out, log=None if args.quiet else print)
+    except OSError as exc:
+        return _write_failure(exc, out, "the run finished but its results could not be saved")
+    if args.vtk:
+        from .io.vtk import write_run_vtk
+
+        try:
+            written = write_run_vtk(res, out)
+        except OSError as exc:
+            return _write_failure(exc, out, f"results.h5 was written in {out}; the ParaView files are incomplete")
+        if not args.quiet:
+            print("wrote " + ", ".join(str(p) for p in written) + " (ParaView)")
     if res.error:
         print(f"error: {res.error}\nresults computed up to the failure are in {out / 'results.h5'}", file=sys.stderr)
         return 3
     if not args.quiet:
         print(f"wrote {out / 'results.h5'} ({res.stats['wall_time_s']:.1f} s)")
+    return 0
+
+
+def _info(args) -> int:
+    from .info import describe
+
+    for path in args.files:
+        print(describe(path))
     return 0
 
 
@@ -57,6 +119,7 @@ def _flutter(args) -> int:
     case, base = load_flutter_case(args.case)
     case.resolved_points(args.mach)     # a --mach that is not a point of the case: error before any work
     out = Path(args.output) if args.output else Path(case.name)
+    check_output_folder(out, need_bytes=2**20)
     t0 = time.perf_counter()
     try:
         if args.aero == "dlm":
@@ -76,6 +139,18 @@ def _flutter(args) -> int:
     except OptionalDependencyError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 1
+    except OSError as exc:
+        return _write_failure(exc, out, f"the responses saved before are in {out / 'checkpoints'}; free space "
+                                        "and run the same command with --resume to continue")
+    if args.vtk:
+        from .io.vtk import write_modes_vtk
+
+        try:
+            p = write_modes_vtk(case, base, out / "modes.vtm")
+        except OSError as exc:
+            return _write_failure(exc, out, "the flutter outputs were written; the ParaView files are incomplete")
+        if not args.quiet:
+            print(f"wrote {p} (splined mode shapes, ParaView)")
     failed = [p for p in pts if p.status != "ok"]
     if not args.quiet:
         h5 = "flutter_dlm.h5" if args.aero == "dlm" else "flutter.h5"
@@ -93,7 +168,10 @@ def build_parser() -> argparse.ArgumentParser:
     r = sub.add_parser("run", help="run a case file (steady or forced motion)")
     r.add_argument("case")
     r.add_argument("-o", "--output", help="output folder (default: a folder named after the case)")
-    r.add_argument("-q", "--quiet", action="store_true")
+    r.add_argument("-q", "--quiet", action="store_true", help="no progress or log output")
+    r.add_argument("--vtk", action="store_true",
+                   help="also write ParaView files: OUTDIR/solution.vtm (surface Cp, volume potential and "
+                        "velocity of every block) and, for a sinusoidal motion, OUTDIR/cp_cycle.pvd")
     r.set_defaults(func=_run)
     b = sub.add_parser("bench", help="benchmark the AF step on a ~250,000-node grid")
     b.add_argument("--json", action="store_true", help="print JSON (the only format)")
@@ -118,8 +196,14 @@ def build_parser() -> argparse.ArgumentParser:
     fl.add_argument("--aero", choices=("tsd", "dlm"), default="tsd",
                     help="tsd: coupled TSD responses (default); dlm: the linear doublet-lattice k method "
                          "(subsonic points, settings flutter.dlm), a cross-check in seconds")
-    fl.add_argument("-q", "--quiet", action="store_true")
+    fl.add_argument("-q", "--quiet", action="store_true", help="no progress or log output")
+    fl.add_argument("--vtk", action="store_true",
+                    help="also write OUTDIR/modes.vtm: the mode shapes splined onto the lifting surface and "
+                         "the structural nodes (ParaView)")
     fl.set_defaults(func=_flutter)
+    i = sub.add_parser("info", help="what a results.h5, flutter.h5 or checkpoint file holds")
+    i.add_argument("files", nargs="+")
+    i.set_defaults(func=_info)
     return p
 
 
@@ -127,6 +211,9 @@ def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)
+    except OutputError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return RC_OUTPUT
     except (ValueError, FileNotFoundError) as exc:
         # case, geometry, grid and input errors name their field; no traceback for bad input
         print(f"error: {exc}", file=sys.stderr)
