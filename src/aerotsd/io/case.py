@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Literal
 
@@ -176,8 +177,12 @@ def _format(err: ValidationError) -> str:
     for e, loc in zip(errs, locs):
         b = next((i for i, p in enumerate(loc) if p.startswith(("literal[", "list["))), None)
         if b is not None and any(o[:b] == loc[:b] and o != loc for o in locs):
-            # a union: keep the branch of the input's type (a string -> the literal, else the list)
-            text = isinstance(e.get("input"), str)
+            # a union: keep the branch of the input's type (a string -> the literal, else the list);
+            # the input at the union is that of its literal branch's error (a leaf error's input is
+            # the leaf value)
+            union = next((x.get("input") for x, o in zip(errs, locs)
+                          if o[:b] == loc[:b] and len(o) > b and o[b].startswith("literal[")), None)
+            text = isinstance(union if union is not None else e.get("input"), str)
             if loc[b].startswith("literal[") != text:
                 continue
         name = ".".join(p for p in loc if not p.startswith(("literal[", "list[", "function-", "Trapezoid",
@@ -188,17 +193,37 @@ def _format(err: ValidationError) -> str:
     return "\n".join(lines)
 
 
+_YAML_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)     # libyaml when built with it: same documents
+
+
+def _non_finite(data, path=()) -> list[tuple[str, float]]:
+    """(dotted field, value) of every NaN or infinite number in the parsed YAML ``data``."""
+    if isinstance(data, float):
+        return [] if math.isfinite(data) else [(".".join(map(str, path)) or "(document)", data)]
+    items = data.items() if isinstance(data, dict) else enumerate(data) if isinstance(data, list) else ()
+    return [b for k, v in items for b in _non_finite(v, path + (k,))]
+
+
 def read_case_file(path: str | Path, model, kind: str = "case", sections: str = "name, flow, geometry, ..."):
     """Read a YAML case file and validate it against the pydantic ``model``; errors name the field."""
     p = Path(path)
     if not p.is_file():
         raise CaseError(f"case file not found: {p}")
     try:
-        data = yaml.safe_load(p.read_text())
+        data = yaml.load(p.read_text(encoding="utf-8"), Loader=_YAML_LOADER)
+    except UnicodeDecodeError as exc:
+        raise CaseError(f"{p}: not a text (UTF-8) file: byte {exc.start} is {exc.object[exc.start:exc.start + 1]!r}; "
+                        "a case file is YAML text") from None
     except yaml.YAMLError as exc:
         raise CaseError(f"{p}: not valid YAML: {exc}") from None
+    except RecursionError:
+        raise CaseError(f"{p}: not valid YAML: nested too deeply") from None
     if not isinstance(data, dict):
         raise CaseError(f"{p}: the case must be a mapping of sections ({sections})")
+    bad = _non_finite(data)
+    if bad:
+        raise CaseError(f"{p}: invalid {kind}:\n" + "\n".join(f"  {k}: must be a finite number (got {v!r})"
+                                                             for k, v in bad))
     try:
         return model.model_validate(data), p.parent
     except ValidationError as exc:

@@ -143,11 +143,20 @@ class FlutterSpec(_Model):
     omega_alpha: float = Field(239.3, gt=0.0, description="reference torsion frequency, rad/s")
     dlm: DLMSpec = DLMSpec()
 
+    @field_validator("points")
+    @classmethod
+    def _some_points(cls, v):
+        if isinstance(v, list) and not v:
+            raise ValueError("must list at least one flutter point (or be 'experiment')")
+        return v
+
     @field_validator("mach")
     @classmethod
     def _mach_rows(cls, v, info):
         if v is None:
             return v
+        if not v:
+            raise ValueError("must list at least one Mach number of the experiment table (or be left out)")
         if info.data.get("points", "experiment") != "experiment":
             raise ValueError("only with points: experiment (list the points instead)")
         from ..flutter.search import load_experiment
