@@ -13,7 +13,6 @@ import json
 import math
 from pathlib import Path
 
-import numpy as np
 import yaml
 
 __all__ = ["describe", "file_kind"]
@@ -67,8 +66,8 @@ def _results(f, lines: list[str]) -> None:
                      f"({stats.get('nodes', '?')}), wall time {stats.get('wall_time_s', math.nan):.1f} s")
     st = f.get("steady")
     if st is not None:
-        rms = st["rms"][()] if "rms" in st else np.array([])
-        drop = f", rms {rms[0]:.3e} -> {rms[-1]:.3e}" if rms.size else ""
+        rms = st["rms"] if "rms" in st else None        # first and last only (a damaged file may claim any size)
+        drop = f", rms {float(rms[0]):.3e} -> {float(rms[-1]):.3e}" if rms is not None and rms.size else ""
         lines.append(f"steady    {int(st.attrs.get('iterations', 0))} iterations, converged "
                      f"{bool(st.attrs.get('converged', False))}{drop}")
         if "CL" in st.attrs:
@@ -135,6 +134,6 @@ def describe(path) -> str:
             else:
                 raise ValueError(f"{path}: not an aerotsd results, flutter or checkpoint file "
                                  f"(top-level groups: {sorted(f)[:8]})")
-    except (KeyError, OSError) as exc:
+    except (KeyError, OSError, RuntimeError, TypeError, json.JSONDecodeError) as exc:
         raise ValueError(f"{path}: damaged or incomplete file ({exc})") from None
     return "\n".join(lines)

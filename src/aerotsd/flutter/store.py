@@ -158,7 +158,7 @@ def load_checkpoint(path, stamp: str) -> tuple[list[DampingSample], FlutterPoint
                 p = read_point_group(f)
                 return p.samples, p, ""
             return _read_samples(f), None, ""
-    except (OSError, KeyError, ValueError) as exc:
+    except (OSError, KeyError, ValueError, RuntimeError, TypeError) as exc:    # h5py on a damaged file
         return [], None, f"{path.name} could not be read ({exc}): not used"
 
 

@@ -45,6 +45,10 @@ def read_modes_csv(path, *, generalized_masses, frequencies_hz=None, generalized
             rows = [r for r in csv.reader(fh, skipinitialspace=True) if r and not r[0].lstrip().startswith("#")]
     except OSError as exc:
         raise StructureError(str(path), f"cannot read CSV file: {exc}") from None
+    except UnicodeDecodeError as exc:
+        raise StructureError(str(path), f"not a text file: undecodable byte at offset {exc.start}") from None
+    except csv.Error as exc:
+        raise StructureError(str(path), f"not a readable CSV file: {exc}") from None
     if len(rows) < 2:
         raise StructureError(str(path), "CSV file needs a header line and at least one node row")
     header, body = rows[0], rows[1:]

@@ -62,24 +62,33 @@ def read_modal_hdf5(path, group: str = "modal_model") -> ModalModel:
         f = h5py.File(path, "r")
     except OSError as exc:
         raise StructureError(str(path), f"cannot open as HDF5: {exc}") from None
-    with f:
-        if group not in f:
-            raise StructureError(f"{path.name}:/{group}", "group not found (not an aerotsd modal model file?)")
-        g = f[group]
-        fmt = g.attrs.get("format", "")
-        if isinstance(fmt, bytes):
-            fmt = fmt.decode()
-        if fmt != FORMAT_NAME:
-            raise StructureError(f"{path.name}:/{group}", f"attribute format is {fmt!r}, expected {FORMAT_NAME!r}")
-        version = int(g.attrs.get("format_version", -1))
-        if version > FORMAT_VERSION:
-            raise StructureError(f"{path.name}:/{group}", f"format_version {version} is newer than this reader ({FORMAT_VERSION})")
-        data = {}
-        for name in _DATASETS:
-            if name not in g:
-                raise StructureError(f"{path.name}:/{group}/{name}", "dataset missing")
-            data[name] = g[name][()]
-        attrs = {k: (v.decode() if isinstance(v, bytes) else v) for k, v in g.attrs.items()}
+    try:
+        with f:
+            data, attrs = _read_group(f, path, group)
+    except (KeyError, RuntimeError, OSError, TypeError) as exc:     # h5py on a damaged file
+        raise StructureError(str(path), f"damaged HDF5 file, cannot be read: {exc}") from None
     labels = tuple(s.decode() if isinstance(s, bytes) else str(s) for s in np.atleast_1d(attrs.get("labels", [])))
     return ModalModel(**data, length_unit=str(attrs.get("length_unit", "m")), mass_unit=str(attrs.get("mass_unit", "kg")),
                       source=str(attrs.get("source", "")), labels=labels)
+
+
+def _read_group(f, path: Path, group: str):
+    """(datasets, attributes) of the modal-model group; StructureError naming what is missing."""
+    if group not in f:
+        raise StructureError(f"{path.name}:/{group}", "group not found (not an aerotsd modal model file?)")
+    g = f[group]
+    fmt = g.attrs.get("format", "")
+    if isinstance(fmt, bytes):
+        fmt = fmt.decode()
+    if fmt != FORMAT_NAME:
+        raise StructureError(f"{path.name}:/{group}", f"attribute format is {fmt!r}, expected {FORMAT_NAME!r}")
+    version = int(g.attrs.get("format_version", -1))
+    if version > FORMAT_VERSION:
+        raise StructureError(f"{path.name}:/{group}", f"format_version {version} is newer than this reader ({FORMAT_VERSION})")
+    data = {}
+    for name in _DATASETS:
+        if name not in g:
+            raise StructureError(f"{path.name}:/{group}/{name}", "dataset missing")
+        data[name] = g[name][()]
+    attrs = {k: (v.decode() if isinstance(v, bytes) else v) for k, v in g.attrs.items()}
+    return data, attrs

@@ -1,0 +1,304 @@
+"""Runs that survive faults (issue 14): a flutter sweep killed with SIGKILL in the middle of a
+response and resumed, a Dask worker killed during a sweep, an output folder that cannot be
+written, a full disk, and numerical divergence of steady, forced and aeroelastic runs.
+
+The flutter case is the tiny coarse one of the CLI tests (10 x 5 wing cells, 8 steps per period):
+not accurate, but deterministic, which is what these tests need (seconds per Mach point).
+"""
+
+from __future__ import annotations
+
+import errno
+import math
+import os
+import re
+import signal
+import subprocess
+import sys
+import textwrap
+import threading
+import time
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pytest
+
+from aerotsd.cli import main
+from aerotsd.flutter.boundary import read_boundary_csv
+from aerotsd.flutter.store import checkpoint_path, read_flutter_h5
+
+TINY = """
+name: tiny
+geometry: {planform: agard445, section: NACA 65A004}
+grid: {n_chord: 10, n_span: 5, dz0: 0.06, x_upstream: 4, x_downstream: 5, z_far: 4, y_outboard: 1.0}
+steady: {max_iter: 200}
+output: {plots: false}
+flutter: {points: experiment, mach: MACH, steps_per_period: 8, periods: 2, max_inner: 2,
+          growth: 1.3, max_samples: 5}
+"""
+ENV = dict(os.environ, NUMBA_NUM_THREADS="1", OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1")
+_COMPUTED = re.compile(r"V\s+([\d.]+) m/s: critical mode")
+
+
+def _case(tmp_path, mach="[0.96]"):
+    p = tmp_path / "case.yaml"
+    p.write_text(textwrap.dedent(TINY).replace("MACH", mach))
+    return p
+
+
+def _same_points(a, b):
+    """Flutter points equal to the last bit (NaN = NaN), with the same responses."""
+    assert [p.mach for p in a] == [p.mach for p in b]
+    for p, q in zip(a, b):
+        assert p.status == q.status
+        for k in ("flutter_speed_m_s", "flutter_frequency_hz", "fsi", "freq_ratio"):
+            x, y = getattr(p, k), getattr(q, k)
+            assert x == y or (math.isnan(x) and math.isnan(y)), (p.mach, k, x, y)
+        assert [s.velocity for s in p.samples] == [s.velocity for s in q.samples]
+        for s, t in zip(p.samples, q.samples):
+            if s.history is not None:
+                assert np.array_equal(s.history.arrays()["q"], t.history.arrays()["q"])
+
+
+def _n_saved(ck: Path) -> tuple[int, bool]:
+    try:
+        with h5py.File(ck, "r") as f:
+            return sum(1 for k in f if k.startswith("sample_")), bool(f.attrs.get("finished", False))
+    except (OSError, KeyError):
+        return 0, False
+
+
+# ---- kill and resume ----------------------------------------------------------------------------
+
+def test_sigkill_mid_response_then_resume_is_bit_identical(tmp_path, capsys):
+    """The sweep process is killed (SIGKILL: no clean-up, no Python handler) while it computes
+    its third response; ``--resume`` replays the two saved responses, computes only the rest, and
+    gives the uninterrupted run's boundary and flutter.h5 to the last bit."""
+    case = _case(tmp_path)
+    assert main(["flutter", str(case), "-o", str(tmp_path / "full")]) in (0, 3)
+    full_log = capsys.readouterr().out
+    full = read_flutter_h5(tmp_path / "full" / "flutter.h5")
+    assert len(full[0].samples) >= 3, full_log          # else there is no response to interrupt
+
+    out = tmp_path / "killed"
+    ck = checkpoint_path(out, 0.96)
+    proc = subprocess.Popen([sys.executable, "-m", "aerotsd.cli", "flutter", str(case), "-o", str(out), "-q"],
+                            env=ENV, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    t_end = time.monotonic() + 300
+    try:
+        while _n_saved(ck)[0] < 2:
+            assert proc.poll() is None, "the run ended before two responses were saved"
+            assert time.monotonic() < t_end
+            time.sleep(0.02)
+        os.kill(proc.pid, signal.SIGKILL)           # the third response has started
+    finally:
+        proc.wait(timeout=60)
+    assert proc.returncode == -signal.SIGKILL
+    saved, finished = _n_saved(ck)
+    assert not finished and 2 <= saved < len(full[0].samples)
+    assert not (out / "flutter.h5").exists()
+    with h5py.File(ck, "r") as f:
+        saved_v = sorted(float(f[k].attrs["velocity"]) for k in f if k.startswith("sample_"))
+
+    assert main(["flutter", str(case), "-o", str(out), "--resume"]) in (0, 3)
+    log = capsys.readouterr().out
+    assert log.count("(saved response)") == saved, log
+    computed = [float(v) for v in _COMPUTED.findall(log)]
+    assert not any(abs(v - s) < 0.006 for v in computed for s in saved_v), (computed, saved_v)  # none redone
+    assert len(computed) == len(_COMPUTED.findall(full_log)) - saved
+    _same_points(read_flutter_h5(out / "flutter.h5"), full)
+    assert read_boundary_csv(out / "flutter_boundary.csv")[0]["fsi"] == read_boundary_csv(
+        tmp_path / "full" / "flutter_boundary.csv")[0]["fsi"] or math.isnan(full[0].fsi)
+
+
+# ---- a Dask worker lost --------------------------------------------------------------------------
+
+def test_dask_worker_killed_during_sweep(tmp_path, capsys):
+    """Two Mach points as tasks on two worker processes; one worker is killed (SIGKILL) while it
+    computes: the scheduler reruns its task on a new worker, every Mach point appears exactly once
+    in flutter_boundary.csv and flutter.h5, equal to the in-process run to the last bit."""
+    distributed = pytest.importorskip("distributed")
+    case = _case(tmp_path, "[0.96, 0.901]")
+    main(["flutter", str(case), "-o", str(tmp_path / "local"), "-q"])
+    local = read_flutter_h5(tmp_path / "local" / "flutter.h5")
+    out = tmp_path / "dask"
+    killed = []
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
+                                  env={k: ENV[k] for k in ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS")}) as cl:
+        with distributed.Client(cl) as client:
+            pids = list(client.run(os.getpid).values())
+
+            def killer():
+                # as soon as a worker has saved its first response, kill one worker
+                t_end = time.monotonic() + 300
+                while time.monotonic() < t_end:
+                    if any(_n_saved(checkpoint_path(out, m))[0] >= 1 for m in (0.96, 0.901)):
+                        os.kill(pids[0], signal.SIGKILL)
+                        killed.append(pids[0])
+                        return
+                    time.sleep(0.02)
+
+            th = threading.Thread(target=killer)
+            th.start()
+            rc = main(["flutter", str(case), "-o", str(out), "-q", "--scheduler", cl.scheduler_address])
+            th.join()
+    assert killed, "no worker was killed"
+    err = capsys.readouterr().err
+    assert "worker failed" not in err, err
+    rows = read_boundary_csv(out / "flutter_boundary.csv")
+    assert sorted(r["mach"] for r in rows) == [0.901, 0.96]          # each point exactly once
+    with h5py.File(out / "flutter.h5", "r") as f:
+        assert sorted(k for k in f if k.startswith("M")) == ["M0.901", "M0.960"]
+    _same_points(read_flutter_h5(out / "flutter.h5"), local)
+    assert rc in (0, 3)
+
+
+# ---- output that cannot be written ------------------------------------------------------------
+
+RUN = """
+name: t
+flow: {mach: 0.5, alpha_deg: 1.0}
+geometry: {planform: {root_chord: 1.0, tip_chord: 0.5, semispan: 2.0}, section: NACA 0012}
+grid: {n_chord: 8, n_span: 4, dz0: 0.05, z_far: 4.0}
+run: {steady: {max_iter: 30}}
+output: {plots: false}
+"""
+
+
+def _run_case(tmp_path):
+    p = tmp_path / "run.yaml"
+    p.write_text(textwrap.dedent(RUN))
+    return p
+
+
+@pytest.mark.parametrize("command", ["run", "flutter"])
+def test_unwritable_output_folder_stops_before_any_work(tmp_path, capsys, monkeypatch, command):
+    """-o names a path below a regular file (cannot be a folder, even for root): exit 4 with the
+    folder and the reason, before any computation (the set-up is never reached)."""
+    import aerotsd.run as R
+
+    (tmp_path / "afile").write_text("x")
+    monkeypatch.setattr(R, "prepare", lambda *a, **k: pytest.fail("work started"))
+    case = _run_case(tmp_path) if command == "run" else _case(tmp_path)
+    rc = main([command, str(case), "-o", str(tmp_path / "afile" / "out"), "-q"])
+    err = capsys.readouterr().err
+    assert rc == 4 and "output folder" in err and "cannot be written" in err and "Traceback" not in err, err
+
+
+def test_full_disk_found_before_work(tmp_path, capsys, monkeypatch):
+    """A disk with less free space than the results need: a clear error before any work."""
+    import shutil
+
+    import aerotsd.run as R
+
+    monkeypatch.setattr(shutil, "disk_usage", lambda p: shutil._ntuple_diskusage(10**9, 10**9 - 1000, 1000))
+    monkeypatch.setattr(R, "prepare", lambda *a, **k: pytest.fail("work started"))
+    rc = main(["run", str(_run_case(tmp_path)), "-o", str(tmp_path / "out"), "-q", "--vtk"])
+    err = capsys.readouterr().err
+    assert rc == 4 and "MiB free" in err and "Traceback" not in err, err
+
+
+def test_disk_fills_while_writing_results(tmp_path, capsys, monkeypatch):
+    """The disk fills while results.h5 is written (ENOSPC from the writer): exit 4, 'disk full'."""
+    import aerotsd.io.results as IO
+
+    def full(res, path):
+        Path(path).write_bytes(b"\0" * 10)
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC), str(path))
+
+    monkeypatch.setattr(IO, "write_results", full)
+    rc = main(["run", str(_run_case(tmp_path)), "-o", str(tmp_path / "out"), "-q"])
+    err = capsys.readouterr().err
+    assert rc == 4 and "disk full" in err and "No space left" in err and "Traceback" not in err, err
+
+
+def test_disk_fills_during_sweep_keeps_checkpoints_and_resumes(tmp_path, capsys, monkeypatch):
+    """The disk fills at the third checkpoint write of a sweep: exit 4 naming the checkpoints, the
+    two responses saved before are intact, and after space is freed --resume finishes the sweep
+    with the uninterrupted answer to the last bit."""
+    import aerotsd.flutter.boundary as B
+    from aerotsd.flutter.store import save_checkpoint
+
+    case = _case(tmp_path)
+    main(["flutter", str(case), "-o", str(tmp_path / "full"), "-q"])
+    full = read_flutter_h5(tmp_path / "full" / "flutter.h5")
+    calls = []
+
+    def filling(path, stamp, samples, point=None):
+        calls.append(len(samples))
+        if len(calls) > 2:
+            Path(str(path) + ".part").write_bytes(b"\0" * 10)        # a partial write, as a full disk leaves
+            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC), str(path) + ".part")
+        return save_checkpoint(path, stamp, samples, point)
+
+    monkeypatch.setattr(B, "save_checkpoint", filling)
+    rc = main(["flutter", str(case), "-o", str(tmp_path / "out"), "-q"])
+    err = capsys.readouterr().err
+    assert rc == 4 and "disk full" in err and "--resume" in err and "checkpoints" in err and "Traceback" not in err
+    assert _n_saved(checkpoint_path(tmp_path / "out", 0.96)) == (2, False)
+    monkeypatch.setattr(B, "save_checkpoint", save_checkpoint)      # space freed
+    assert main(["flutter", str(case), "-o", str(tmp_path / "out"), "-q", "--resume"]) in (0, 3)
+    _same_points(read_flutter_h5(tmp_path / "out" / "flutter.h5"), full)
+
+
+# ---- numerical faults ---------------------------------------------------------------------------
+
+def _where(msg: str):
+    m = re.search(r"block '(\w+)' at time step (-?\d+), internal iteration (-?\d+), grid index \(i, j, k\) = "
+                  r"\((\d+), (\d+), (\d+)\)", msg)
+    assert m, msg
+    return m.group(1), int(m.group(2)), tuple(int(m.group(i)) for i in (4, 5, 6))
+
+
+def test_forced_run_divergence_reports_where_and_keeps_history(tmp_path, capsys):
+    """A wing plunging 1000 root chords at k = 1 (far outside small disturbance: the nonlinear
+    flux blows up within a few steps) diverges in the forced march: exit 3, block, step and grid
+    index in the message, and results.h5 keeps the steady solution and the forced history up to
+    the failure (status diverged)."""
+    from aerotsd.io.results import read_results
+
+    p = tmp_path / "forced.yaml"
+    p.write_text(textwrap.dedent(RUN).replace("run: {steady: {max_iter: 30}}", textwrap.dedent("""\
+        run:
+          kind: forced
+          steady: {max_iter: 30}
+          motion: {kind: plunge, amplitude_deg: 1000.0, reduced_frequency: 1.0}
+          steps_per_cycle: 8
+          cycles: 3
+          max_inner: 2""")).replace("mach: 0.5", "mach: 0.9"))
+    rc = main(["run", str(p), "-o", str(tmp_path / "out"), "-q"])
+    err = capsys.readouterr().err
+    assert rc == 3, err
+    block, step, idx = _where(err)
+    r = read_results(tmp_path / "out" / "results.h5")
+    assert r["attrs"]["status"] == "diverged"
+    assert block == "wing" and step >= 1
+    n = r["grid/xi"].size, r["grid/y"].size, r["grid/z"].size
+    assert all(0 <= i < m for i, m in zip(idx, n))
+    assert r["steady/rms"].size == 30 and r["forced/t"].size == step - 1   # every step before the failure
+
+
+def test_aeroelastic_divergence_reports_where_and_keeps_history():
+    """A coupled response at a speed far above flutter (10 times the tiny case's) diverges: the
+    flow solver stops with block, step and grid index; the response keeps every step before."""
+    from aerotsd.aeroelastic.coupling import AeroelasticHistory
+    from aerotsd.flutter.boundary import load_structure, response_settings
+    from aerotsd.flutter.search import FlutterProblem
+    from aerotsd.io.flutter_case import load_flutter_case
+    from aerotsd.tsd.solver import SolverDivergence
+
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as tmp:
+        case, base = load_flutter_case(_case(Path(tmp)))
+    pt = case.resolved_points()[0]
+    prob = FlutterProblem.from_case(case.steady_case(pt.mach), load_structure(case.structure, base), base_dir=base,
+                                    density=pt.density, settings=response_settings(case.flutter, pt.mach))
+    h = AeroelasticHistory()
+    with pytest.raises(SolverDivergence) as e:
+        prob.response(10.0 * pt.velocity_guess, history=h)
+    block, step, idx = _where(str(e.value))
+    assert block == "wing" and len(h.q) >= 1 and len(h.q) == step - 1
+    assert all(0 <= i < m for i, m in zip(idx, prob.grid.shape))
+    assert np.all(np.isfinite(np.array(h.q)))

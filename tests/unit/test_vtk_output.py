@@ -1,0 +1,195 @@
+"""ParaView output (`aerotsd run --vtk`, :mod:`aerotsd.io.vtk`): the files read back hold the
+fields of results.h5 at the right places in the global frame; ParaView itself opens them."""
+
+import json
+import shutil
+import subprocess
+import textwrap
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from aerotsd.cli import main
+from aerotsd.grid.sheared import WING
+from aerotsd.io.results import read_results
+from aerotsd.io.vtk import VTKBlock, perturbation_velocity, read_vtm, write_vtm
+from aerotsd.multiblock.block import rotation
+
+meshio = pytest.importorskip("meshio")
+
+PITCH = """
+name: pitch
+flow: {mach: 0.8}
+geometry: {planform: agard445, section: NACA 65A004}
+grid: {n_chord: 10, n_span: 5, dz0: 0.06, x_upstream: 4, x_downstream: 5, z_far: 4, y_outboard: 1.0}
+run:
+  kind: forced
+  steady: {max_iter: 100}
+  motion: {kind: pitch, amplitude_deg: 0.5, reduced_frequency: 0.2}
+  steps_per_cycle: 16
+  cycles: 1
+output: {plots: false}
+"""
+
+
+@pytest.fixture(scope="module")
+def pitch_run(tmp_path_factory):
+    d = tmp_path_factory.mktemp("vtk")
+    (d / "pitch.yaml").write_text(textwrap.dedent(PITCH))
+    assert main(["run", str(d / "pitch.yaml"), "-o", str(d / "out"), "-q", "--vtk"]) == 0
+    return d / "out"
+
+
+def _grid():
+    from aerotsd.io.case import load_case
+    from aerotsd.run import prepare
+
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as tmp:
+        p = Path(tmp) / "c.yaml"
+        p.write_text(textwrap.dedent(PITCH))
+        case, base = load_case(p)
+    return prepare(case, base).grid
+
+
+def test_run_vtk_reads_back_the_results(pitch_run):
+    """Surface cells = the WING columns, their Cp = results.h5's (steady and first harmonic, same
+    order); volume phi = results.h5's phi node by node; the surface lies in z = 0 between the
+    leading and trailing edges of the planform (AGARD 445.6: tip trailing edge at 2.108 c_r)."""
+    r = read_results(pitch_run / "results.h5")
+    mb = read_vtm(pitch_run / "solution.vtm")
+    assert list(mb) == ["wing"] and set(mb["wing"]) == {"surface", "volume"}
+    surf, vol = mb["wing"]["surface"], mb["wing"]["volume"]
+    on = r["grid/surf"] == WING
+    assert surf.cells_dict["quad"].shape[0] == on.sum()
+    for name, key in (("cp_upper", "steady/cp_up"), ("cp_lower", "steady/cp_lo"),
+                      ("cp_upper_h1_re", "forced/harmonics/cp_up_re"), ("cp_lower_h1_im", "forced/harmonics/cp_lo_im")):
+        np.testing.assert_array_equal(surf.cell_data[name][0], r[key][on], err_msg=name)
+    np.testing.assert_allclose(surf.cell_data["delta_cp"][0], (r["steady/cp_lo"] - r["steady/cp_up"])[on], rtol=0, atol=1e-15)
+    np.testing.assert_array_equal(vol.point_data["phi"], r["solution/phi"].ravel())
+    assert np.all(surf.points[:, 2] == 0.0)
+    assert surf.points[:, 0].min() == 0.0 and surf.points[:, 0].max() == pytest.approx(2.108, abs=0.01)
+    assert surf.points[:, 1].max() == pytest.approx(0.762 / 0.559, abs=0.01)      # semispan / root chord
+    x = r["grid/x_nodes"]
+    assert vol.points[:, 0].min() == x.min() and vol.points[:, 0].max() == x.max()
+    assert vol.point_data["velocity"].shape == (vol.points.shape[0], 3)
+
+
+def test_forced_run_writes_a_cycle_as_pvd(pitch_run):
+    """cp_cycle.pvd: 16 frames over one period; frame 0 = steady + Re(Cp_1 q_1) (t = 0)."""
+    import xml.etree.ElementTree as ET
+
+    root = ET.parse(pitch_run / "cp_cycle.pvd").getroot()
+    sets = root.findall("Collection/DataSet")
+    t = [float(s.get("timestep")) for s in sets]
+    assert len(t) == 16 and t[0] == 0.0 and np.all(np.diff(t) > 0)
+    assert t[-1] == pytest.approx(2 * np.pi / 0.4 * 15 / 16)
+    r = read_results(pitch_run / "results.h5")
+    on = r["grid/surf"] == WING
+    q1 = complex(r["forced/harmonics/q1_re"], r["forced/harmonics/q1_im"])
+    h = r["forced/harmonics/cp_up_re"] + 1j * r["forced/harmonics/cp_up_im"]
+    f0 = read_vtm(pitch_run / sets[0].get("file"))["wing"]["surface"]
+    np.testing.assert_allclose(f0.cell_data["cp_upper"][0], (r["steady/cp_up"] + np.real(h * q1))[on], rtol=0, atol=1e-14)
+
+
+def test_perturbation_velocity_of_linear_fields():
+    """phi = a y + c z: v = a, w = c exactly (np.gradient is exact for linear data) and u = 0;
+    phi = x (physical): u = 1, v = 0 exactly on the chord, where x is linear in xi, and to the
+    second-order difference error of the stretched xi spacing off it (observed < 1e-2)."""
+    g = _grid()
+    Y = np.broadcast_to(g.y[None, :, None], g.shape)
+    Z = np.broadcast_to(g.z[None, None, :], g.shape)
+    V = perturbation_velocity(g, 0.3 * Y - 0.7 * Z)
+    np.testing.assert_allclose(V[..., 1], 0.3, atol=1e-12)
+    np.testing.assert_allclose(V[..., 2], -0.7, atol=1e-12)
+    np.testing.assert_allclose(V[..., 0], 0.0, atol=1e-12)
+    X = np.broadcast_to(g.x_nodes()[:, :, None], g.shape)
+    U = perturbation_velocity(g, X)
+    chord = slice(g.i_le + 1, g.i_te)           # interior of the chord: both neighbours on it
+    np.testing.assert_allclose(U[chord, : g.j_tip - 1, :, 0], 1.0, atol=1e-12)
+    assert np.max(np.abs(U[..., 0] - 1.0)) < 1e-2 and np.max(np.abs(U[..., 2])) < 1e-12
+
+
+def _two_blocks(grid, phi):
+    cp = np.arange(grid.ni * grid.nj, dtype=float).reshape(grid.ni, grid.nj)
+    return [VTKBlock("htail", grid, rotation("horizontal"), np.array([3.0, 0.0, 0.5]), phi, {"cp_upper": cp}),
+            VTKBlock("vtail", grid, rotation("vertical"), np.array([2.0, 0.0, 0.0]), phi, {"cp_upper": -cp})]
+
+
+def test_blocks_are_placed_in_the_global_frame(tmp_path):
+    """A horizontal and a vertical block in one .vtm: the vertical block's span runs along +z
+    (y_b = z), its surface lies in the plane y = 0, and both are shifted by their origins."""
+    g = _grid()
+    phi = np.random.default_rng(1).standard_normal(g.shape)
+    path = write_vtm(_two_blocks(g, phi), tmp_path / "tail.vtm")
+    mb = read_vtm(path)
+    assert list(mb) == ["htail", "vtail"]
+    h, v = mb["htail"]["surface"], mb["vtail"]["surface"]
+    np.testing.assert_allclose(h.points[:, 2], 0.5)
+    np.testing.assert_allclose(v.points[:, 1], 0.0, atol=1e-15)
+    np.testing.assert_allclose(v.points[:, 2], h.points[:, 1])             # span along z
+    np.testing.assert_allclose(v.points[:, 0] + 1.0, h.points[:, 0])       # origins 2 and 3
+    vh, vv = mb["htail"]["volume"].point_data["velocity"], mb["vtail"]["volume"].point_data["velocity"]
+    np.testing.assert_allclose(vv[:, 0], vh[:, 0])
+    np.testing.assert_allclose(vv[:, 2], vh[:, 1])      # block v_b along global z
+    np.testing.assert_allclose(vv[:, 1], -vh[:, 2])     # block w_b along global -y
+
+
+def test_bad_blocks_are_named(tmp_path):
+    g = _grid()
+    with pytest.raises(ValueError, match="block 'b': phi has shape"):
+        write_vtm([VTKBlock("b", g, phi=np.zeros((2, 2, 2)))], tmp_path / "x.vtm")
+    with pytest.raises(ValueError, match="distinct"):
+        write_vtm([VTKBlock("b", g), VTKBlock("b", g)], tmp_path / "x.vtm")
+
+
+PV_SCRIPT = r"""
+import json, sys
+from paraview.simple import XMLMultiBlockDataReader
+from paraview import servermanager as sm
+r = XMLMultiBlockDataReader(FileName=[sys.argv[1]])
+r.UpdatePipeline()
+data = sm.Fetch(r)
+out = {}
+for i in range(data.GetNumberOfBlocks()):
+    blk = data.GetBlock(i)
+    name = data.GetMetaData(i).Get(data.NAME())
+    for j in range(blk.GetNumberOfBlocks()):
+        ds = blk.GetBlock(j)
+        cd, pd = ds.GetCellData(), ds.GetPointData()
+        arrs = {a.GetName(): list(a.GetRange(-1 if a.GetNumberOfComponents() > 1 else 0))
+                for a in [cd.GetArray(k) for k in range(cd.GetNumberOfArrays())] + [pd.GetArray(k) for k in range(pd.GetNumberOfArrays())]}
+        out[name + "/" + blk.GetMetaData(j).Get(data.NAME())] = dict(cells=ds.GetNumberOfCells(), arrays=arrs)
+print("JSON" + json.dumps(out))
+"""
+
+
+@pytest.mark.skipif(shutil.which("pvpython") is None, reason="ParaView (pvpython) not installed")
+def test_paraview_opens_the_collection(tmp_path, pitch_run):
+    """ParaView's own reader lists every block and field of a two-block (horizontal and vertical
+    tail) collection, with the cell counts and value ranges that were written."""
+    g = _grid()
+    phi = np.random.default_rng(2).standard_normal(g.shape)
+    path = write_vtm(_two_blocks(g, phi), tmp_path / "tail.vtm")
+    (tmp_path / "list.py").write_text(PV_SCRIPT)
+    proc = subprocess.run(["pvpython", "--force-offscreen-rendering", str(tmp_path / "list.py"), str(path)],
+                          capture_output=True, text=True, timeout=300)
+    line = next((ln for ln in proc.stdout.splitlines() if ln.startswith("JSON")), None)
+    assert line, proc.stdout + proc.stderr
+    got = json.loads(line[4:])
+    assert sorted(got) == ["htail/surface", "htail/volume", "vtail/surface", "vtail/volume"]
+    n_wing = int((g.surf == WING).sum())
+    cp = np.arange(g.ni * g.nj, dtype=float).reshape(g.ni, g.nj)[g.surf == WING]
+    assert got["htail/surface"]["cells"] == n_wing and got["htail/surface"]["arrays"]["cp_upper"] == [cp.min(), cp.max()]
+    assert got["vtail/surface"]["arrays"]["cp_upper"] == [-cp.max(), -cp.min()]
+    assert got["htail/volume"]["cells"] == (g.ni - 1) * (g.nj - 1) * (g.nk - 1)
+    assert got["vtail/volume"]["arrays"]["phi"] == [phi.min(), phi.max()]
+    assert set(got["htail/volume"]["arrays"]) == {"phi", "velocity"}
+    # and the run's own collection
+    (tmp_path / "list.py").write_text(PV_SCRIPT)
+    proc = subprocess.run(["pvpython", "--force-offscreen-rendering", str(tmp_path / "list.py"),
+                           str(pitch_run / "solution.vtm")], capture_output=True, text=True, timeout=300)
+    got = json.loads(next(ln for ln in proc.stdout.splitlines() if ln.startswith("JSON"))[4:])
+    assert {"cp_upper", "cp_lower", "delta_cp", "cp_upper_h1_re", "cp_upper_h1_im"} <= set(got["wing/surface"]["arrays"])
