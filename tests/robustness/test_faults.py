@@ -114,6 +114,7 @@ def test_sigkill_mid_response_then_resume_is_bit_identical(tmp_path, capsys):
 
 # ---- a Dask worker lost --------------------------------------------------------------------------
 
+@pytest.mark.slow      # about 90 s on 2 cores (cluster start, two sweeps)
 def test_dask_worker_killed_during_sweep(tmp_path, capsys):
     """Two Mach points as tasks on two worker processes; one worker is killed (SIGKILL) while it
     computes: the scheduler reruns its task on a new worker, every Mach point appears exactly once

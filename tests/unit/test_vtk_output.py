@@ -149,11 +149,12 @@ PV_SCRIPT = r"""
 import json, sys
 from paraview.simple import XMLMultiBlockDataReader
 from paraview import servermanager as sm
-r = XMLMultiBlockDataReader(FileName=[sys.argv[1]])
-r.UpdatePipeline()
-data = sm.Fetch(r)
-out = {}
-for i in range(data.GetNumberOfBlocks()):
+for path in sys.argv[1:]:
+  r = XMLMultiBlockDataReader(FileName=[path])
+  r.UpdatePipeline()
+  data = sm.Fetch(r)
+  out = {}
+  for i in range(data.GetNumberOfBlocks()):
     blk = data.GetBlock(i)
     name = data.GetMetaData(i).Get(data.NAME())
     for j in range(blk.GetNumberOfBlocks()):
@@ -162,7 +163,7 @@ for i in range(data.GetNumberOfBlocks()):
         arrs = {a.GetName(): list(a.GetRange(-1 if a.GetNumberOfComponents() > 1 else 0))
                 for a in [cd.GetArray(k) for k in range(cd.GetNumberOfArrays())] + [pd.GetArray(k) for k in range(pd.GetNumberOfArrays())]}
         out[name + "/" + blk.GetMetaData(j).Get(data.NAME())] = dict(cells=ds.GetNumberOfCells(), arrays=arrs)
-print("JSON" + json.dumps(out))
+  print("JSON" + json.dumps(out))
 """
 
 
@@ -174,11 +175,11 @@ def test_paraview_opens_the_collection(tmp_path, pitch_run):
     phi = np.random.default_rng(2).standard_normal(g.shape)
     path = write_vtm(_two_blocks(g, phi), tmp_path / "tail.vtm")
     (tmp_path / "list.py").write_text(PV_SCRIPT)
-    proc = subprocess.run(["pvpython", "--force-offscreen-rendering", str(tmp_path / "list.py"), str(path)],
-                          capture_output=True, text=True, timeout=300)
-    line = next((ln for ln in proc.stdout.splitlines() if ln.startswith("JSON")), None)
-    assert line, proc.stdout + proc.stderr
-    got = json.loads(line[4:])
+    proc = subprocess.run(["pvpython", "--force-offscreen-rendering", str(tmp_path / "list.py"), str(path),
+                           str(pitch_run / "solution.vtm")], capture_output=True, text=True, timeout=300)
+    lines = [ln for ln in proc.stdout.splitlines() if ln.startswith("JSON")]
+    assert len(lines) == 2, proc.stdout + proc.stderr
+    got, run = (json.loads(ln[4:]) for ln in lines)
     assert sorted(got) == ["htail/surface", "htail/volume", "vtail/surface", "vtail/volume"]
     n_wing = int((g.surf == WING).sum())
     cp = np.arange(g.ni * g.nj, dtype=float).reshape(g.ni, g.nj)[g.surf == WING]
@@ -188,8 +189,4 @@ def test_paraview_opens_the_collection(tmp_path, pitch_run):
     assert got["vtail/volume"]["arrays"]["phi"] == [phi.min(), phi.max()]
     assert set(got["htail/volume"]["arrays"]) == {"phi", "velocity"}
     # and the run's own collection
-    (tmp_path / "list.py").write_text(PV_SCRIPT)
-    proc = subprocess.run(["pvpython", "--force-offscreen-rendering", str(tmp_path / "list.py"),
-                           str(pitch_run / "solution.vtm")], capture_output=True, text=True, timeout=300)
-    got = json.loads(next(ln for ln in proc.stdout.splitlines() if ln.startswith("JSON"))[4:])
-    assert {"cp_upper", "cp_lower", "delta_cp", "cp_upper_h1_re", "cp_upper_h1_im"} <= set(got["wing/surface"]["arrays"])
+    assert {"cp_upper", "cp_lower", "delta_cp", "cp_upper_h1_re", "cp_upper_h1_im"} <= set(run["wing/surface"]["arrays"])
