@@ -1,6 +1,6 @@
 """Render the upper-surface Cp of an `aerotsd run --vtk` collection to a PNG with ParaView.
 
-    pvpython --force-offscreen-rendering docs/render_cp.py OUT/solution.vtm docs/agard445_cp_upper.png
+    xvfb-run -s "-screen 0 1280x1024x24 +extension GLX" pvpython docs/render_cp.py OUT/solution.vtm docs/agard445_cp_upper.png
 
 Every block's surface is coloured by ``cp_upper`` (blue: suction), seen from above (+z), the
 free stream from left to right (x aft). Needs ParaView's Python (Debian: paraview, python3-paraview) and a display (Debian's build has no

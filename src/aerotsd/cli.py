@@ -127,8 +127,10 @@ def _flutter(args) -> int:
 
             pts = run_dlm_case(case, base, out, mach=args.mach, verbose=not args.quiet)
         else:
+            from .progress import Progress
+
             pts = run_flutter_case(case, base, out, mach=args.mach, workers=args.workers, verbose=not args.quiet,
-                                   resume=args.resume, scheduler=args.scheduler)
+                                   resume=args.resume, scheduler=args.scheduler, progress=Progress(quiet=args.quiet))
     except KeyboardInterrupt:
         print(f"interrupted: the responses computed so far are in {out / 'checkpoints'}; run the same "
               "command with --resume to continue", file=sys.stderr)

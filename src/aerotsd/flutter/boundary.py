@@ -271,7 +271,8 @@ def _run_on_cluster(scheduler: str, case, base_dir, points, model, outdir, verbo
 
 
 def run_flutter_case(case, base_dir, outdir, *, mach: list[float] | None = None, workers: int = 1,
-                     verbose: bool = True, resume: bool = False, scheduler: str | None = None) -> list[FlutterPoint]:
+                     verbose: bool = True, resume: bool = False, scheduler: str | None = None,
+                     progress=None) -> list[FlutterPoint]:
     """Search every flutter point of ``case`` (restricted to ``mach``) and write the outputs to ``outdir``.
 
     Every response is checkpointed in ``outdir/checkpoints``; ``resume`` reuses those of an earlier
@@ -298,8 +299,11 @@ def run_flutter_case(case, base_dir, outdir, *, mach: list[float] | None = None,
     if scheduler is not None:
         results = _run_on_cluster(scheduler, case, base_dir, points, model, outdir, verbose, resume)
     elif workers == 1:
+        from ..progress import SILENT
+
+        track = (progress or SILENT).track(points, "flutter points", unit="Mach points", note=lambda p: f"M {p.mach:.3f}")
         results = [solve_point(case, base_dir, p, model, verbose=verbose, checkpoint=checkpoint_path(outdir, p.mach),
-                               resume=resume) for p in points]
+                               resume=resume) for p in track]
     else:
         with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as ex:
             futs = [ex.submit(solve_point, case, base_dir, p, model, threads=threads, verbose=verbose,
