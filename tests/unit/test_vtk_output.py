@@ -190,3 +190,32 @@ def test_paraview_opens_the_collection(tmp_path, pitch_run):
     assert set(got["htail/volume"]["arrays"]) == {"phi", "velocity"}
     # and the run's own collection
     assert {"cp_upper", "cp_lower", "delta_cp", "cp_upper_h1_re", "cp_upper_h1_im"} <= set(run["wing/surface"]["arrays"])
+
+
+def test_flutter_modes_vtk(tmp_path):
+    """modes.vtm of the tiny flutter case (CUPyDO modes): one surface array per mode, the
+    structural nodes with their shapes; the splined deflection stays within the nodes' range
+    (the spline interpolates inside the planform; 10 % allowance for its overshoot)."""
+    from aerotsd.io.flutter_case import load_flutter_case
+    from aerotsd.io.vtk import write_modes_vtk
+    from aerotsd.structure.agard445 import cupydo_modes
+
+    (tmp_path / "f.yaml").write_text(textwrap.dedent("""
+        name: tiny
+        geometry: {planform: agard445, section: NACA 65A004}
+        grid: {n_chord: 10, n_span: 5, dz0: 0.06, x_upstream: 4, x_downstream: 5, z_far: 4, y_outboard: 1.0}
+        flutter: {points: experiment, mach: [0.96]}
+        """))
+    case, base = load_flutter_case(tmp_path / "f.yaml")
+    mb = read_vtm(write_modes_vtk(case, base, tmp_path / "modes.vtm"))
+    model = cupydo_modes().to_si()
+    assert list(mb) == ["wing", "structure"]
+    surf, nodes = mb["wing"]["surface"], mb["structure"]["nodes"]
+    assert sorted(surf.cell_data) == [f"mode{r}_h" for r in range(1, model.n_modes + 1)]
+    assert nodes.points.shape[0] == model.n_nodes
+    c_r = 0.559
+    for r in range(model.n_modes):
+        w = model.mode_shapes[r, :, 2] / c_r
+        h = surf.cell_data[f"mode{r + 1}_h"][0]
+        np.testing.assert_array_equal(nodes.point_data[f"mode{r + 1}"][:, 2], model.mode_shapes[r, :, 2])
+        assert np.abs(h).max() <= 1.1 * np.abs(w).max() and np.abs(h).max() >= 0.5 * np.abs(w).max()
