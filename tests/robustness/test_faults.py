@@ -71,14 +71,25 @@ def _n_saved(ck: Path) -> tuple[int, bool]:
 
 # ---- kill and resume ----------------------------------------------------------------------------
 
-def test_sigkill_mid_response_then_resume_is_bit_identical(tmp_path, capsys):
+@pytest.fixture(scope="module")
+def uninterrupted(tmp_path_factory):
+    """The tiny sweep at M = 0.96 run without interruption: (folder, log, points)."""
+    import contextlib
+    import io
+
+    d = tmp_path_factory.mktemp("full")
+    buf = io.StringIO()
+    with contextlib.redirect_stdout(buf):
+        assert main(["flutter", str(_case(d)), "-o", str(d / "full")]) in (0, 3)
+    return d / "full", buf.getvalue(), read_flutter_h5(d / "full" / "flutter.h5")
+
+
+def test_sigkill_mid_response_then_resume_is_bit_identical(tmp_path, capsys, uninterrupted):
     """The sweep process is killed (SIGKILL: no clean-up, no Python handler) while it computes
     its third response; ``--resume`` replays the two saved responses, computes only the rest, and
     gives the uninterrupted run's boundary and flutter.h5 to the last bit."""
     case = _case(tmp_path)
-    assert main(["flutter", str(case), "-o", str(tmp_path / "full")]) in (0, 3)
-    full_log = capsys.readouterr().out
-    full = read_flutter_h5(tmp_path / "full" / "flutter.h5")
+    full_dir, full_log, full = uninterrupted
     assert len(full[0].samples) >= 3, full_log          # else there is no response to interrupt
 
     out = tmp_path / "killed"
@@ -109,7 +120,7 @@ def test_sigkill_mid_response_then_resume_is_bit_identical(tmp_path, capsys):
     assert len(computed) == len(_COMPUTED.findall(full_log)) - saved
     _same_points(read_flutter_h5(out / "flutter.h5"), full)
     assert read_boundary_csv(out / "flutter_boundary.csv")[0]["fsi"] == read_boundary_csv(
-        tmp_path / "full" / "flutter_boundary.csv")[0]["fsi"] or math.isnan(full[0].fsi)
+        full_dir / "flutter_boundary.csv")[0]["fsi"] or math.isnan(full[0].fsi)
 
 
 # ---- a Dask worker lost --------------------------------------------------------------------------
@@ -214,7 +225,7 @@ def test_disk_fills_while_writing_results(tmp_path, capsys, monkeypatch):
     assert rc == 4 and "disk full" in err and "No space left" in err and "Traceback" not in err, err
 
 
-def test_disk_fills_during_sweep_keeps_checkpoints_and_resumes(tmp_path, capsys, monkeypatch):
+def test_disk_fills_during_sweep_keeps_checkpoints_and_resumes(tmp_path, capsys, monkeypatch, uninterrupted):
     """The disk fills at the third checkpoint write of a sweep: exit 4 naming the checkpoints, the
     two responses saved before are intact, and after space is freed --resume finishes the sweep
     with the uninterrupted answer to the last bit."""
@@ -222,8 +233,7 @@ def test_disk_fills_during_sweep_keeps_checkpoints_and_resumes(tmp_path, capsys,
     from aerotsd.flutter.store import save_checkpoint
 
     case = _case(tmp_path)
-    main(["flutter", str(case), "-o", str(tmp_path / "full"), "-q"])
-    full = read_flutter_h5(tmp_path / "full" / "flutter.h5")
+    full = uninterrupted[2]
     calls = []
 
     def filling(path, stamp, samples, point=None):
