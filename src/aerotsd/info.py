@@ -35,7 +35,7 @@ def _open(path: Path):
 
 def file_kind(f) -> str:
     """"results", "flutter", "checkpoint" or "" of an open h5py file."""
-    if "solution" in f and "grid" in f:
+    if ("solution" in f and "grid" in f) or "blocks" in f:
         return "results"
     if "fingerprint" in f.attrs:
         return "checkpoint"
@@ -72,6 +72,13 @@ def _results(f, lines: list[str]) -> None:
                      f"{bool(st.attrs.get('converged', False))}{drop}")
         if "CL" in st.attrs:
             lines.append(f"loads     CL {float(st.attrs['CL']):+.5f}, CM {float(st.attrs['CM']):+.5f} (steady)")
+    sg = f.get("surfaces")
+    if sg is not None:
+        for name in sg:
+            g = sg[name]
+            force = g["force"][()] if "force" in g else [math.nan] * 3
+            lines.append(f"surface   {name} (block {_s(g.attrs.get('block', '?'))}): CN {float(g.attrs.get('CN', math.nan)):+.5f}, "
+                         f"force/(q c_r^2) ({force[0]:+.5f}, {force[1]:+.5f}, {force[2]:+.5f})")
     fo = f.get("forced")
     if fo is not None:
         n = fo["t"].shape[0] if "t" in fo else 0

@@ -191,28 +191,30 @@ def read_vtm(path) -> dict[str, dict]:
 
 # ---- today's single-block run ------------------------------------------------------------------
 
-def _surface_arrays(res) -> dict:
+def _surface_arrays(res, b: int = 0) -> dict:
+    """Steady Cp of block ``b`` and, for a one-block sinusoidal run, the first-harmonic Cp."""
     arr = {}
-    L = res.steady_loads
+    L = res.block_loads[b] if getattr(res, "block_loads", None) else res.steady_loads
     if L is not None:
         arr.update(cp_upper=L.cp_up, cp_lower=L.cp_lo, delta_cp=L.cp_lo - L.cp_up)
     h = res.forced.harmonics if res.forced is not None else {}
-    if "cp_up" in h and "cp_lo" in h:
-        for side, k in (("upper", "cp_up"), ("lower", "cp_lo")):
+    name = res.blocks[b].name if hasattr(res, "blocks") else None
+    keys = ("cp_up", "cp_lo") if "cp_up" in h else (f"{name}/cp_up", f"{name}/cp_lo")
+    if keys[0] in h and keys[1] in h:
+        for side, k in zip(("upper", "lower"), keys):
             arr[f"cp_{side}_h1_re"], arr[f"cp_{side}_h1_im"] = np.real(h[k]), np.imag(h[k])
-        d = h["cp_lo"] - h["cp_up"]
+        d = h[keys[1]] - h[keys[0]]
         arr["delta_cp_h1_re"], arr["delta_cp_h1_im"] = np.real(d), np.imag(d)
     return arr
 
 
 def blocks_of_run(res) -> list[VTKBlock]:
-    """The blocks of a run result (today one, horizontal, origin at the root leading edge) with the
+    """Every block of a run result, placed by its orientation and origin (root chords), with its
     steady Cp and, for a sinusoidal forced run, the first-harmonic Cp per unit motion."""
     from ..multiblock.block import rotation
 
-    orient = getattr(getattr(res.case, "block", None), "orientation", "horizontal")
-    return [VTKBlock(name=res.solver.name, grid=res.grid, orientation=rotation(orient), phi=res.solver.phi,
-                     surface=_surface_arrays(res))]
+    return [VTKBlock(name=bm.name, grid=bm.grid, orientation=rotation(bm.orientation), origin=bm.origin,
+                     phi=bm.solver.phi, surface=_surface_arrays(res, b)) for b, bm in enumerate(res.blocks)]
 
 
 def write_run_vtk(res, outdir, *, frames_per_cycle: int = 16) -> list[Path]:
@@ -252,11 +254,11 @@ def write_modes_vtk(case, base_dir, path) -> Path:
     from ..aeroelastic.coupling import spline_modes
     from ..flutter.boundary import load_structure
     from ..multiblock.block import rotation
-    from ..run import build_grid, build_surface
+    from ..run import prepare
 
     steady = case.steady_case(case.resolved_points()[0].mach)
-    surface = build_surface(steady, base_dir)
-    grid, c_r = build_grid(steady, surface)
+    run = prepare(steady, base_dir)
+    surface, grid, c_r = run.surface, run.grid, run.c_ref
     model = load_structure(case.structure, base_dir).to_si()
     x0 = case.structure.x0 if case.structure.x0 is not None else float(surface.planform.x_le[0])
     sm = spline_modes(model, grid, c_r, x0)
