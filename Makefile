@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test validate bench clean
+.PHONY: demo test validate bench euler euler-table clean
 
 $(STAMP): pyproject.toml
 	python3 -m venv $(VENV)
@@ -20,6 +20,15 @@ test: $(STAMP)
 
 validate: $(STAMP)
 	$(PY) -m pytest -q -m slow
+
+# Euler references of the 2-D sections with OpenFOAM (not part of `make test`; about 1.5 h on one
+# core): runs in the background, serial and niced, and continues from the last written iteration
+# when started again; `make euler-table` prints the TSD-vs-Euler tables from the committed CSVs.
+euler: $(STAMP)
+	NUMBA_NUM_THREADS=1 $(PY) validation/euler/euler2d.py all --background
+
+euler-table: $(STAMP)
+	NUMBA_NUM_THREADS=1 $(PY) validation/euler/table.py --json validation/euler/reference/tsd_vs_euler.json
 
 bench: $(STAMP)
 	$(VENV)/bin/aerotsd bench --json

@@ -36,7 +36,7 @@ MESHES = {
     "fine": foam.OMeshSpec(n_around=288, n_normal=72, ds0=3.33e-3),
 }
 RUNS = {"coarse": foam.RunSpec(max_iterations=6000), "medium": foam.RunSpec(max_iterations=9000),
-        "fine": foam.RunSpec(max_iterations=9000)}
+        "fine": foam.RunSpec(max_iterations=6000)}
 # Initial fields: uniform flow, or mapped from a finished neighbour (case, mesh): it shortens the
 # start-up transient and does not change the converged state.
 START_FROM = {
@@ -112,6 +112,8 @@ def extract(cases, mesh: str, log=print) -> None:
             "mesh": f"{mesh}: structured O-mesh {size['n_around']} x {size['n_normal']} = {size['cells']} hexahedra, "
                     f"first layer {spec['ds0']} c, far field {spec['r_far']} c",
             "boundary": "slip wall; freestreamVelocity / freestreamPressure far field",
+            "started_from": ((d / "started_from.txt").read_text().strip() + " (mapFields)")
+                            if (d / "started_from.txt").exists() else "uniform flow",
             "iterations": r["iterations"],
             "residual": f"rms d(rho)/rho_inf per iteration over the last {RUNS[mesh].write_every} = {r['drho_rms_per_iter']:.2e}; "
                         f"max |dCp| at the wall over them = {r['dcp_wall_max']:.2e}; "

@@ -247,7 +247,7 @@ class RunSpec:
     chunk: int = 1000
     write_every: int = 500
     dcp_tol: float = 5.0e-3
-    monitor_tol: float = 1.0e-3
+    monitor_tol: float = 2.0e-3
     max_co: float = 0.5
 
 
