@@ -34,7 +34,8 @@ def _one_numba_thread():
     numba.set_num_threads(n)
 
 
-def _euler(name, mesh="medium"):
+def _euler(name, mesh=None):
+    mesh = mesh or TABLE["cases"][name]["mesh"]
     ref = compare.read_reference(compare.REFERENCE / f"{name}_{mesh}.csv")
     cs = compare.cp_star_isentropic(float(ref.meta["mach"]))
     return ref, compare.shock(ref.x_up, ref.cp_up, cs), compare.shock(ref.x_lo, ref.cp_lo, cs)
@@ -65,13 +66,13 @@ def test_symmetric_euler_references_are_symmetric():
     """At alpha = 0 the upper and lower shocks of the Euler solution coincide to a fraction of a
     cell (the O-mesh is symmetric to round-off, the converged flow to the residual level):
     tolerance 2e-3 chord, a quarter of the medium mid-chord cell."""
-    for c in compare.CASES:
-        if c.alpha_deg == 0.0:
-            _, up, lo = _euler(c.name)
+    for name in TABLE["cases"]:
+        if compare.CASE_BY_NAME[name].alpha_deg == 0.0:
+            _, up, lo = _euler(name)
             if np.isnan(up.x):
-                assert np.isnan(lo.x), c.name
+                assert np.isnan(lo.x), name
             else:
-                assert abs(up.x - lo.x) < 2e-3, (c.name, up.x, lo.x)
+                assert abs(up.x - lo.x) < 2e-3, (name, up.x, lo.x)
 
 
 def test_table_euler_columns_match_the_csvs():

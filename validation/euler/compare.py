@@ -4,7 +4,9 @@ applied to both, and the reference-CSV reader/writer.
 Shock measure (the same for the Euler and the TSD Cp): on one surface, the last downstream
 crossing of Cp from below the critical value to above it (a compression through sonic speed),
 interpolated linearly; the jump is max Cp in the 8 % chord after it minus min Cp in the 8 % chord
-before it. The critical value is each model's own: the isentropic Cp* for Euler, the TSD's
+before it; "TE" when the flow is supersonic up to the trailing edge (the shock stands at or behind
+it), "none" when there is no shock on the chord. A crossing with a jump below 0.1 is not counted (the Euler wall Cp carries wiggles of
+about +-0.03 that cross a flat sonic plateau), and the next one upstream is tried. The critical value is each model's own: the isentropic Cp* for Euler, the TSD's
 -2 u* = -2 (1 - M^2) / ((gamma + 1) M^2) for the TSD.
 """
 
@@ -22,6 +24,7 @@ GAMMA = 1.4
 HERE = Path(__file__).resolve().parent
 REFERENCE = HERE / "reference"
 JUMP_WINDOW = 0.08
+MIN_JUMP = 0.1
 
 
 @dataclass(frozen=True)
@@ -61,21 +64,27 @@ class Shock:
     x: float          # chord fraction; NaN when there is no compression through sonic on the chord
     jump: float       # Cp rise across it (> 0); NaN likewise
     cp_min: float     # lowest Cp on the surface (peak suction)
+    kind: str = "shock"   # "shock"; "te": none on the chord, supersonic at the trailing edge; "none"
 
 
-def shock(x: np.ndarray, cp: np.ndarray, cp_star: float, window: float = JUMP_WINDOW) -> Shock:
+def shock(x: np.ndarray, cp: np.ndarray, cp_star: float, window: float = JUMP_WINDOW,
+          min_jump: float = MIN_JUMP) -> Shock:
     """Shock on one surface from Cp at stations x (any order); see the module docstring."""
     o = np.argsort(x)
     x, cp = np.asarray(x, float)[o], np.asarray(cp, float)[o]
     sup = cp < cp_star
     idx = np.nonzero(sup[:-1] & ~sup[1:])[0]
+    none = Shock(np.nan, np.nan, float(cp.min()), "te" if cp[-1] < cp_star else "none")
     if idx.size == 0:
-        return Shock(np.nan, np.nan, float(cp.min()))
-    a = idx[-1]
-    xs = x[a] + (cp_star - cp[a]) / (cp[a + 1] - cp[a]) * (x[a + 1] - x[a])
-    before = (x >= xs - window) & (x <= xs)
-    after = (x >= xs) & (x <= xs + window)
-    return Shock(float(xs), float(cp[after].max() - cp[before].min()), float(cp.min()))
+        return none
+    for a in idx[::-1]:
+        xs = x[a] + (cp_star - cp[a]) / (cp[a + 1] - cp[a]) * (x[a + 1] - x[a])
+        before = (x >= xs - window) & (x <= xs)
+        after = (x >= xs) & (x <= xs + window)
+        jump = float(cp[after].max() - cp[before].min())
+        if jump >= min_jump:
+            return Shock(float(xs), jump, float(cp.min()))
+    return none
 
 
 # --------------------------------------------------------------------------------------------

@@ -35,19 +35,14 @@ MESHES = {
     "medium": foam.OMeshSpec(n_around=192, n_normal=48, ds0=5.0e-3),
     "fine": foam.OMeshSpec(n_around=288, n_normal=72, ds0=3.33e-3),
 }
-RUNS = {"coarse": foam.RunSpec(max_iterations=6000), "medium": foam.RunSpec(max_iterations=9000),
-        "fine": foam.RunSpec(max_iterations=6000)}
-# Initial fields: uniform flow, or mapped from a finished neighbour (case, mesh): it shortens the
-# start-up transient and does not change the converged state.
-START_FROM = {
-    ("naca0012_M0.80_a0", "fine"): ("naca0012_M0.80_a0", "medium"),
-    ("naca0012_M0.80_a1", "medium"): ("naca0012_M0.80_a0", "medium"),
-    ("naca0012_M0.75_a0", "medium"): ("naca0012_M0.80_a0", "medium"),
-    ("naca0012_M0.75_a1", "medium"): ("naca0012_M0.75_a0", "medium"),
-    ("biconvex5_M0.95_a0", "medium"): ("biconvex5_M0.90_a0", "medium"),
-    ("biconvex4_M0.90_a0", "medium"): ("biconvex5_M0.90_a0", "medium"),
-    ("biconvex4_M0.95_a0", "medium"): ("biconvex4_M0.90_a0", "medium"),
-}
+RUNS = {"coarse": foam.RunSpec(min_iterations=4000, max_iterations=12000),
+        "medium": foam.RunSpec(min_iterations=5000, max_iterations=9000),
+        "fine": foam.RunSpec(min_iterations=2000, max_iterations=6000)}
+# Initial fields: uniform flow, except the fine mesh of the study, mapped from the converged medium
+# solution of the same flow. (Mapping from another Mach number or incidence is not used: the
+# stagnation state and the circulation then adjust over thousands of iterations while the shock
+# hardly moves, which the shock criterion would take for convergence.)
+START_FROM = {("naca0012_M0.80_a0", "fine"): ("naca0012_M0.80_a0", "medium")}
 STUDY_CASE = "naca0012_M0.80_a0"
 OUT = ROOT / "out" / "euler"
 
@@ -159,7 +154,9 @@ def main(argv=None) -> int:
         run(study, "medium", log)
         run(study, "coarse", log)
         run(study, "fine", log)
-        run([c for c in cases if c.name != STUDY_CASE], "medium", log)
+        others = [c for c in cases if c.name != STUDY_CASE]
+        run(others, "coarse", log)      # every case on the coarse mesh first (about 5 min each)
+        run(others, "medium", log)
     else:
         for m in MESHES:
             for c in CASES:

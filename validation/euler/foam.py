@@ -242,8 +242,11 @@ class RunSpec:
     ``write_every`` iterations (the last two kept: the residual is their difference). The run goes
     in chunks of ``chunk`` iterations until the wall Cp changes by less than ``dcp_tol`` over one
     write interval, or the monitored quantities (e.g. shock positions, chord fractions) by less
-    than ``monitor_tol`` over each of the last two intervals, or ``max_iterations``."""
+    than ``monitor_tol`` over each of the last two intervals, but not before ``min_iterations``
+    (the shock can creep while a slow mode, e.g. the circulation, is still building up), or
+    ``max_iterations``."""
     max_iterations: int = 12000
+    min_iterations: int = 0
     chunk: int = 1000
     write_every: int = 500
     dcp_tol: float = 5.0e-3
@@ -403,7 +406,8 @@ def run_solver(case: Path, flow: FlowSpec, run: RunSpec, env: dict | None = None
     while True:
         start = int(written_times(case)[-1])
         r = residual(case, flow, monitor)
-        if start >= run.max_iterations or r["dcp_wall_max"] < run.dcp_tol or r["dmonitor"] < run.monitor_tol:
+        done = r["dcp_wall_max"] < run.dcp_tol or r["dmonitor"] < run.monitor_tol
+        if start >= run.max_iterations or (done and start >= run.min_iterations):
             return r
         set_end_time(case, min(start + run.chunk, run.max_iterations))
         t0 = time.time()

@@ -40,6 +40,20 @@ def tsd_shocks(case, coefficients: str, n_chord: int | None = None) -> dict:
                 iterations=r.iterations, rms=r.rms, wall_time_s=r.wall_time_s)
 
 
+def reference_mesh(name: str) -> str | None:
+    """The mesh of the table's Euler column: medium (the mesh of the study's middle level) where
+    it was run, else coarse."""
+    for m in ("medium", "coarse"):
+        if (REFERENCE / f"{name}_{m}.csv").exists():
+            return m
+    return None
+
+
+def fx(sh: dict) -> str:
+    """Shock position, or 'TE' / 'none' (see compare.shock)."""
+    return fmt(sh["x"]) if sh["kind"] == "shock" else {"te": "TE", "none": "none"}[sh["kind"]]
+
+
 def fmt(v, nd=3):
     return "-" if v is None or (isinstance(v, float) and math.isnan(v)) else f"{v:.{nd}f}"
 
@@ -60,21 +74,22 @@ def main(argv=None) -> int:
             print(f"| {m} | {cells} | {fmt(e['up']['x'], 4)} | {fmt(e['up']['jump'])} | {fmt(e['up']['cp_min'])} "
                   f"| {e['meta']['iterations']} | {e['meta']['wall_time_s'].split()[0]} |")
     print()
-    print("| case | surface | Euler x_s | TSD x_s (NASA Ames) | TSD x_s (classical) | dx_s (Ames - Euler) "
-          "| Euler jump | TSD jump (Ames) | TSD jump (classical) |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("| case | Euler mesh | surface | Euler x_s | TSD x_s (NASA Ames) | TSD x_s (classical) "
+          "| dx_s (Ames - Euler) | Euler jump | TSD jump (Ames) | TSD jump (classical) |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for c in CASES:
-        p = REFERENCE / f"{c.name}_medium.csv"
-        if not p.exists():
+        mesh = reference_mesh(c.name)
+        if mesh is None:
             continue
-        e = euler_shocks(p)
+        e = euler_shocks(REFERENCE / f"{c.name}_{mesh}.csv")
         t = {k: tsd_shocks(c, k) for k in ("nasa_ames", "classical")}
-        out["cases"][c.name] = dict(euler=e, tsd=t)
+        out["cases"][c.name] = dict(mesh=mesh, euler=e, tsd=t)
         for s, label in (("up", "upper"), ("lo", "lower")):
             if c.alpha_deg == 0.0 and s == "lo":
                 continue
             ex, ax, cx = e[s]["x"], t["nasa_ames"][s]["x"], t["classical"][s]["x"]
-            print(f"| {c.name} | {label if c.alpha_deg else 'both'} | {fmt(ex)} | {fmt(ax)} | {fmt(cx)} | "
+            print(f"| {c.name} | {mesh} | {label if c.alpha_deg else 'both'} | {fx(e[s])} | {fx(t['nasa_ames'][s])} "
+                  f"| {fx(t['classical'][s])} | "
                   f"{fmt(ax - ex if not (math.isnan(ax) or math.isnan(ex)) else float('nan'), 3)} | "
                   f"{fmt(e[s]['jump'])} | {fmt(t['nasa_ames'][s]['jump'])} | {fmt(t['classical'][s]['jump'])} |")
     if a.json:
