@@ -354,16 +354,23 @@ solvers
 # --------------------------------------------------------------------------------------------
 # Run (serial, niced, restartable)
 # --------------------------------------------------------------------------------------------
+DEBIAN_BASHRC = "/usr/share/openfoam/etc/bashrc"     # where Debian's package `openfoam` puts it
+
+
 def foam_env() -> dict:
-    """Environment of the installed OpenFOAM (its etc/bashrc sourced); raises if absent."""
-    exe = shutil.which("rhoCentralFoam")
-    if exe is None:
+    """Environment of the installed OpenFOAM: its etc/bashrc (``$FOAM_BASHRC``, else
+    ``$WM_PROJECT_DIR/etc/bashrc``, else Debian's location) sourced; raises if OpenFOAM is absent."""
+    if shutil.which("rhoCentralFoam") is None:
         raise FileNotFoundError("rhoCentralFoam not found: install OpenFOAM (Debian package 'openfoam')")
-    for rc in (Path("/usr/share/openfoam/etc/bashrc"), Path(os.environ.get("WM_PROJECT_DIR", "/nonexistent")) / "etc/bashrc"):
-        if rc.exists():
-            out = subprocess.run(["bash", "-c", f"source {rc} >/dev/null 2>&1; env -0"], capture_output=True, check=True)
+    if os.environ.get("WM_PROJECT_VERSION"):
+        return dict(os.environ)                      # already sourced
+    cands = [os.environ.get("FOAM_BASHRC"), os.environ.get("WM_PROJECT_DIR") and
+             os.path.join(os.environ["WM_PROJECT_DIR"], "etc", "bashrc"), DEBIAN_BASHRC]
+    for rc in filter(None, cands):
+        if Path(rc).exists():
+            out = subprocess.run(["bash", "-c", f"source '{rc}' >/dev/null 2>&1; env -0"], capture_output=True, check=True)
             return dict(kv.split("=", 1) for kv in out.stdout.decode().split("\0") if "=" in kv)
-    return dict(os.environ)
+    raise FileNotFoundError("OpenFOAM's etc/bashrc not found: set FOAM_BASHRC to its path")
 
 
 def foam_version(env: dict | None = None) -> str:
