@@ -17,7 +17,6 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 
-import numpy as np  # noqa: E402
 
 from compare import (CASES, REFERENCE, cp_star_isentropic, cp_star_tsd, read_reference, run_tsd,  # noqa: E402
                      shock)
