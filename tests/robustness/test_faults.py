@@ -73,15 +73,18 @@ def _n_saved(ck: Path) -> tuple[int, bool]:
 
 @pytest.fixture(scope="module")
 def uninterrupted(tmp_path_factory):
-    """The tiny sweep at M = 0.96 run without interruption: (folder, log, points)."""
-    import contextlib
-    import io
-
+    """The tiny sweep at M = 0.96 run without interruption: (folder, log, points). Every run of
+    these tests is a process with the same thread settings (ENV): bit-identity across runs holds
+    for one thread count (BLAS and the structural integrator round differently with others)."""
     d = tmp_path_factory.mktemp("full")
-    buf = io.StringIO()
-    with contextlib.redirect_stdout(buf):
-        assert main(["flutter", str(_case(d)), "-o", str(d / "full")]) in (0, 3)
-    return d / "full", buf.getvalue(), read_flutter_h5(d / "full" / "flutter.h5")
+    r = _cli(["flutter", str(_case(d)), "-o", str(d / "full")])
+    assert r.returncode in (0, 3), r.stderr
+    return d / "full", r.stdout, read_flutter_h5(d / "full" / "flutter.h5")
+
+
+def _cli(args):
+    return subprocess.run([sys.executable, "-m", "aerotsd.cli", *args], env=ENV, capture_output=True, text=True,
+                          timeout=900)
 
 
 def test_sigkill_mid_response_then_resume_is_bit_identical(tmp_path, capsys, uninterrupted):
@@ -112,8 +115,9 @@ def test_sigkill_mid_response_then_resume_is_bit_identical(tmp_path, capsys, uni
     with h5py.File(ck, "r") as f:
         saved_v = sorted(float(f[k].attrs["velocity"]) for k in f if k.startswith("sample_"))
 
-    assert main(["flutter", str(case), "-o", str(out), "--resume"]) in (0, 3)
-    log = capsys.readouterr().out
+    r = _cli(["flutter", str(case), "-o", str(out), "--resume"])
+    assert r.returncode in (0, 3), r.stderr
+    log = r.stdout
     assert log.count("(saved response)") == saved, log
     computed = [float(v) for v in _COMPUTED.findall(log)]
     assert not any(abs(v - s) < 0.006 for v in computed for s in saved_v), (computed, saved_v)  # none redone

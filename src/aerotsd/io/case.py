@@ -61,13 +61,18 @@ class ControlSurfaceSpec(_Model):
     deflection_deg: float = Field(0.0, ge=-30.0, le=30.0, description="static hinge rotation, TE down")
 
 
-class Geometry(_Model):
+class _SurfaceShape(_Model):
+    """Planform, sections, twist and control surfaces of one lifting surface."""
+
     planform: Literal["agard445", "f5"] | Trapezoid | AspectRatio | Stations
     section: str | dict = "flat plate"
     tip_section: str | dict | None = None
     twist_deg: tuple[float, float] = (0.0, 0.0)
     incidence_deg: float = 0.0
     control_surfaces: list[ControlSurfaceSpec] = []
+
+
+class Geometry(_SurfaceShape):
     quasi_2d: bool = False
 
 
@@ -95,16 +100,10 @@ class Block(_Model):
     faces: dict[FaceName, Literal["farfield", "symmetry", "antisymmetry"]] = {}
 
 
-class SurfaceSpec(_Model):
+class SurfaceSpec(_SurfaceShape):
     """A lifting surface of a block, placed in the block's plane (lengths in case units)."""
 
     name: str = Field(description="unique name across the case (loads, plots, modes refer to it)")
-    planform: Literal["agard445", "f5"] | Trapezoid | AspectRatio | Stations
-    section: str | dict = "flat plate"
-    tip_section: str | dict | None = None
-    twist_deg: tuple[float, float] = (0.0, 0.0)
-    incidence_deg: float = 0.0
-    control_surfaces: list[ControlSurfaceSpec] = []
     root: tuple[float, float] = Field((0.0, 0.0), description="block (x, y_b) of the root leading edge")
     side: Literal["right", "left"] = Field("right", description="right: spans toward +y_b; left: toward -y_b "
                                                                  "(a mirror image)")
