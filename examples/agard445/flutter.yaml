@@ -19,6 +19,10 @@ structure:
   structural_g: 0.0
 flutter:
   points: experiment
+  experiment: data:agard445/flutter_experiment.csv   # Yates 1987 (PROVENANCE.md in the package data)
+  experiment_label: experiment (Yates 1987)
+  b_s: 0.27935           # root semichord, m: flutter speed index V / (b_s omega_alpha sqrt(mu))
+  omega_alpha: 239.3     # measured first torsion, rad/s (38.1 Hz)
   mach: [0.499, 0.678, 0.901, 0.954, 0.960, 1.072, 1.141]
   steps_per_period: 12   # of the highest mode kept (91.54 Hz): dt = 0.50 c_r/U at 309 m/s, 344 steps
   steps_per_period_supersonic: 24   # M >= 1: first-order upwinded time terms (README)
@@ -27,3 +31,6 @@ flutter:
   growth: 1.1
   damping_tol: 1.0e-3
   speed_rtol: 5.0e-3
+  dlm: {k_min: 0.05, k_max: 1.2}   # the sweep of the DLM table in the top-level README
+output:
+  title: "AGARD 445.6 weakened model 3: flutter boundary"

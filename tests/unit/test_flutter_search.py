@@ -10,11 +10,13 @@ import pytest
 from aerotsd.cli import main
 from aerotsd.flutter.boundary import CSV_COLUMNS, read_boundary_csv, write_boundary_csv
 from aerotsd.flutter.identify import IdentifiedMode
-from aerotsd.flutter.search import (B_S, OMEGA_ALPHA, DampingSample, FlutterPoint, FlutterSearchError, _tracked_root,
+from aerotsd.flutter.search import (DampingSample, FlutterPoint, FlutterSearchError, _tracked_root,
                                     find_zero_crossing, flutter_speed_index, frequency_ratio, identify_coupled_modes,
                                     load_experiment)
 
 V0 = 331.7
+AGARD_TABLE = "data:agard445/flutter_experiment.csv"
+B_S, OMEGA_ALPHA = 0.27935, 239.3        # the AGARD example's references (examples/agard445/flutter.yaml)
 
 
 def _damping(v):
@@ -90,23 +92,22 @@ def test_fsi_formula_reproduces_the_table():
     # the table's fsi (4 decimals, from the original inch-pound data) against V and mu as printed
     # (SI, 5 significant digits): agreement to one unit in the 4th decimal (the largest difference
     # is 0.7e-4 at M = 0.499, 0.954 and 1.141, beyond the 0.5e-4 of rounding alone)
-    rows = load_experiment()
+    rows = load_experiment(AGARD_TABLE)
     assert len(rows) == 7
-    assert (B_S, OMEGA_ALPHA) == (0.27935, 239.3)
     for r in rows:
-        fsi = flutter_speed_index(r["velocity_m_s"], r["mass_ratio_mu"])
+        fsi = flutter_speed_index(r["velocity_m_s"], r["mass_ratio_mu"], B_S, OMEGA_ALPHA)
         assert abs(fsi - r["fsi"]) <= 1.0e-4, r
-    assert frequency_ratio(OMEGA_ALPHA / (2 * math.pi)) == pytest.approx(1.0, rel=1e-15)
+    assert frequency_ratio(OMEGA_ALPHA / (2 * math.pi), OMEGA_ALPHA) == pytest.approx(1.0, rel=1e-15)
 
 
 def test_boundary_csv_columns(tmp_path):
     ok = FlutterPoint(mach=0.96, density=0.06339, mass_ratio=225.82, flutter_speed_m_s=310.0,
-                      flutter_frequency_hz=13.8, fsi=float(flutter_speed_index(310.0, 225.82)),
-                      freq_ratio=float(frequency_ratio(13.8)))
+                      flutter_frequency_hz=13.8, fsi=float(flutter_speed_index(310.0, 225.82, B_S, OMEGA_ALPHA)),
+                      freq_ratio=float(frequency_ratio(13.8, OMEGA_ALPHA)))
     bad = FlutterPoint(mach=1.141, density=0.07834, mass_ratio=182.74, flutter_speed_m_s=math.nan,
                        flutter_frequency_hz=math.nan, fsi=math.nan, freq_ratio=math.nan, status="failed",
                        message="FlutterSearchError: no zero crossing")
-    p = write_boundary_csv([ok, bad], tmp_path / "flutter_boundary.csv")
+    p = write_boundary_csv([ok, bad], tmp_path / "flutter_boundary.csv", load_experiment(AGARD_TABLE))
     header = p.read_text().splitlines()[0].split(",")
     assert tuple(header[:6]) == CSV_COLUMNS == ("mach", "fsi", "freq_ratio", "flutter_speed_m_s",
                                                 "flutter_frequency_hz", "mass_ratio")
@@ -122,7 +123,7 @@ name: t
 geometry: {planform: agard445, section: NACA 65A004}
 grid: {n_chord: 8, n_span: 4}
 structure: {source: cupydo}
-flutter: {points: experiment, mach: [0.96]}
+flutter: {points: experiment, experiment: 'data:agard445/flutter_experiment.csv', b_s: 0.27935, omega_alpha: 239.3, mach: [0.96]}
 """
 
 
@@ -134,12 +135,12 @@ def _flutter(tmp_path, text, capsys, *extra):
 
 
 @pytest.mark.parametrize("patch, field", [
-    ("flutter: {points: experiment, mach: [0.95]}", "flutter.mach"),              # not a table row
-    ("flutter: {points: experiment, bogus: 1}", "flutter.bogus"),                 # unknown key
+    ("flutter: {points: experiment, experiment: 'data:agard445/flutter_experiment.csv', b_s: 0.27935, omega_alpha: 239.3, mach: [0.95]}", "flutter.mach"),              # not a table row
+    ("flutter: {points: experiment, experiment: 'data:agard445/flutter_experiment.csv', b_s: 0.27935, omega_alpha: 239.3, bogus: 1}", "flutter.bogus"),                 # unknown key
     ("flutter: {points: [{mach: 0.9, density: -1.0, velocity_guess: 300}]}", "flutter.points.0.density"),
     ("flutter: {points: [{mach: 0.9, density: 0.1}]}", "flutter.points.0.velocity_guess"),
     ("flutter: {points: exp}", "flutter.points"),
-    ("flutter: {points: experiment, steps_per_period: 2}", "flutter.steps_per_period"),
+    ("flutter: {points: experiment, experiment: 'data:agard445/flutter_experiment.csv', b_s: 0.27935, omega_alpha: 239.3, steps_per_period: 2}", "flutter.steps_per_period"),
     ("structure: {source: modes.txt}", "structure.source"),                       # unknown kind
     ("structure: {source: missing.h5}", "structure.source"),                      # file not found
     ("structure: {source: modes.csv}", "generalized_masses"),                     # CSV needs masses
@@ -170,7 +171,7 @@ def test_flutter_cli_coarse_end_to_end(tmp_path, capsys):
     geometry: {planform: agard445, section: NACA 65A004}
     grid: {n_chord: 10, n_span: 5, dz0: 0.06, x_upstream: 4, x_downstream: 5, z_far: 4, y_outboard: 1.0}
     steady: {max_iter: 200}
-    flutter: {points: experiment, mach: [0.96, 0.499], steps_per_period: 8, periods: 2, max_inner: 2,
+    flutter: {points: experiment, experiment: 'data:agard445/flutter_experiment.csv', b_s: 0.27935, omega_alpha: 239.3, mach: [0.96, 0.499], steps_per_period: 8, periods: 2, max_inner: 2,
               growth: 1.3, max_samples: 5}
     """
     rc, err = _flutter(tmp_path, text, capsys, "--mach", "0.96")
@@ -181,7 +182,8 @@ def test_flutter_cli_coarse_end_to_end(tmp_path, capsys):
     assert len(rows) == 1 and rows[0]["mach"] == 0.96
     assert rc in (0, 3) and rows[0]["status"] in ("ok", "failed")     # coarse: a failed search is allowed
     if rows[0]["status"] == "ok":
-        assert rows[0]["fsi"] == pytest.approx(float(flutter_speed_index(rows[0]["flutter_speed_m_s"], 225.82)),
+        assert rows[0]["fsi"] == pytest.approx(float(flutter_speed_index(rows[0]["flutter_speed_m_s"], 225.82, B_S,
+                                                                                OMEGA_ALPHA)),
                                                rel=1e-5)
     with h5py.File(out / "flutter.h5") as f:
         g = f["M0.960"]
@@ -200,9 +202,10 @@ def test_problem_restores_the_steady_state():
 
     case = FlutterCase.model_validate(dict(
         name="tiny", geometry=dict(planform="agard445", section="NACA 65A004"), steady=dict(max_iter=100),
+        flutter=dict(points=[dict(mach=0.96, density=0.06339, velocity_guess=309.0)]),
         grid=dict(n_chord=8, n_span=4, dz0=0.08, x_upstream=3, x_downstream=4, z_far=3, y_outboard=1.0)))
     p = FlutterProblem.from_case(case.steady_case(0.96), cupydo_modes(), density=0.06339, mass_ratio=225.82,
-                                 settings=ResponseSettings(steps_per_period=6, periods=0.6, max_inner=2))
+                                 settings=ResponseSettings(steps_per_period=6, periods=0.6, max_inner=2, max_time_step=5.0))
     phi0, gam0 = p.solver.phi.copy(), p.solver.gam.copy()
     dt1, dts1, n1 = p.time_step(300.0)
     dt2, dts2, n2 = p.time_step(150.0)
@@ -225,7 +228,7 @@ def test_find_flutter_tracks_the_mode_going_unstable(monkeypatch):
 
     import aerotsd.flutter.search as S
 
-    def fake(problem, v, log=None):
+    def fake(problem, v, log=None, **kw):
         z = 0.02 * (V0 - v) / 50.0
         f = 13.0 + 0.01 * (v - 250.0)
         modes = (_mode(f, z), _mode(98.0, 0.004))
@@ -233,12 +236,12 @@ def test_find_flutter_tracks_the_mode_going_unstable(monkeypatch):
         return DampingSample(v, crit.damping_ratio, crit.frequency_hz, modes=modes)
 
     monkeypatch.setattr(S, "response_damping", fake)
-    prob = SimpleNamespace(mach=0.96, density=0.06339, mass_ratio=225.82, steady_wall_time_s=0.0,
+    prob = SimpleNamespace(mach=0.96, density=0.06339, mass_ratio=225.82, steady_wall_time_s=0.0, c_ref=0.5587,
                            model=SimpleNamespace(damping_ratios=np.zeros(2)))
-    fp = S.find_flutter(prob, 250.0)
+    fp = S.find_flutter(prob, 250.0, b_s=B_S, omega_alpha=OMEGA_ALPHA)
     assert fp.flutter_speed_m_s == pytest.approx(V0, rel=1e-10)
     assert fp.flutter_frequency_hz == pytest.approx(13.0 + 0.01 * (V0 - 250.0), rel=1e-10)
-    assert fp.fsi == pytest.approx(float(flutter_speed_index(V0, 225.82)), rel=1e-10)
+    assert fp.fsi == pytest.approx(float(flutter_speed_index(V0, 225.82, B_S, OMEGA_ALPHA)), rel=1e-10)
     assert len(fp.samples) <= 6
 
 
@@ -270,13 +273,14 @@ class _DivergingProblem:
 
         self.zeta, self.stop, self.mach, self.blow_up = zeta, stop, 0.678, blow_up
         self.settings = ResponseSettings(steps_per_period=12, periods=3.0)
+        self.density = 0.1
         self.model = SimpleNamespace(frequencies_hz=np.array([9.6, 38.17]), n_modes=2)
 
-    def time_step(self, velocity):
+    def time_step(self, velocity, f_estimate=None):
         dt_s = 1.0 / (12 * 38.17)
         return 0.4, dt_s, int(math.ceil(3.0 * 12 * 38.17 / 9.6))
 
-    def response(self, velocity, log=None, history=None):
+    def response(self, velocity, log=None, history=None, **kw):
         from aerotsd.tsd.solver import SolverDivergence
 
         _, dt_s, n = self.time_step(velocity)
@@ -380,13 +384,13 @@ def test_find_flutter_replays_saved_responses(monkeypatch):
 
     calls = []
 
-    def fake(problem, v, log=None):
+    def fake(problem, v, log=None, **kw):
         calls.append(v)
         z = 0.02 * (V0 - v) / 50.0
         return DampingSample(v, z, 13.0 + 0.01 * (v - 250.0), modes=(_mode(13.0 + 0.01 * (v - 250.0), z),))
 
     monkeypatch.setattr(S, "response_damping", fake)
-    prob = SimpleNamespace(mach=0.96, density=0.06339, mass_ratio=225.82, steady_wall_time_s=0.0,
+    prob = SimpleNamespace(mach=0.96, density=0.06339, mass_ratio=225.82, steady_wall_time_s=0.0, c_ref=0.5587,
                            model=SimpleNamespace(damping_ratios=np.zeros(1)))
     seen = []
     first = S.find_flutter(prob, 250.0, on_sample=lambda smp: seen.append(len(smp)))
@@ -414,7 +418,7 @@ def test_flutter_cli_resume_after_interruption(tmp_path, capsys):
     grid: {n_chord: 10, n_span: 5, dz0: 0.06, x_upstream: 4, x_downstream: 5, z_far: 4, y_outboard: 1.0}
     steady: {max_iter: 200}
     output: {plots: false}
-    flutter: {points: experiment, mach: [0.96], steps_per_period: 8, periods: 2, max_inner: 2,
+    flutter: {points: experiment, experiment: 'data:agard445/flutter_experiment.csv', b_s: 0.27935, omega_alpha: 239.3, mach: [0.96], steps_per_period: 8, periods: 2, max_inner: 2,
               growth: 1.3, max_samples: 5}
     """)
     case = tmp_path / "case.yaml"

@@ -23,13 +23,35 @@ def _rect(semispan, chord=1.0):
     return Planform(y=np.array([0.0, semispan]), x_le=np.array([0.0, 0.0]), chord=np.array([chord, chord]))
 
 
-@pytest.mark.parametrize("om", [0.0, 0.8])
-def test_compiled_aic_matches_numpy_twin(om):
-    """AGARD 445.6 planform, 5 x 4 boxes, M = 0.678: agree to 1e-12 relative (observed 1.8e-15)."""
-    lat = BoxLattice.from_planform(agard445_planform(), 5, 4)
+@pytest.mark.parametrize("n_gl", [0, 64])
+@pytest.mark.parametrize("om", [0.0, 0.8, 6.0])
+def test_compiled_aic_matches_numpy_twin(om, n_gl):
+    """AGARD 445.6 planform, 5 x 4 boxes, M = 0.678, I1 by the exponential fit (n_gl = 0) and by
+    quadrature: agree to 1e-12 relative (observed 1.9e-15)."""
+    lat = BoxLattice.from_planform(agard445_planform(), 5, 4, n_gl=n_gl)
     D = lat.aic(0.678, om)
-    Dr = R.aic(lat.P, lat.A, lat.B, lat.dx, 0.678, om, *np.polynomial.legendre.leggauss(lat.n_gl))
+    gl = np.polynomial.legendre.leggauss(n_gl) if n_gl else (None, None)
+    Dr = R.aic(lat.P, lat.A, lat.B, lat.dx, 0.678, om, *gl)
     assert np.max(np.abs(D - Dr)) < 1e-12 * np.max(np.abs(Dr))
+
+
+@pytest.mark.parametrize("om", [0.3 / 0.27935, 4.0])
+def test_exponential_fit_kernel_matches_quadrature(om):
+    """The fast I1 (Laschka's 11-term fit) against 200-point quadrature: the AGARD 10 x 7 box
+    influence matrix at M = 0.678 to 1e-3 of its largest entry (the fit's own accuracy; observed
+    3.5e-4 on 20 x 14 boxes at k = 0.3 on b_s), and I1 (of magnitude up to 2) pointwise within 5e-3
+    absolute on |u1| <= 20, k1 <= 5 (observed 4.1e-3 at k1 = 5, where the fit's error of
+    1 - u / sqrt(1 + u^2) is multiplied by k1)."""
+    lat = BoxLattice.from_planform(agard445_planform(), 10, 7)
+    ref = BoxLattice.from_planform(agard445_planform(), 10, 7, n_gl=200)
+    D, Dq = lat.aic(0.678, om), ref.aic(0.678, om)
+    assert np.max(np.abs(D - Dq)) < 1e-3 * np.max(np.abs(Dq))
+    u, k = np.meshgrid(np.linspace(-20, 20, 81), np.linspace(0.0, 5.0, 11))
+    th = np.arctan(u)[..., None]
+    x, w = np.polynomial.legendre.leggauss(400)
+    t = 0.5 * (0.5 * np.pi - th) * x + 0.5 * (0.5 * np.pi + th)
+    i1 = 0.5 * (0.5 * np.pi - th[..., 0]) * np.sum(w * np.cos(t) * np.exp(-1j * k[..., None] * np.tan(t)), axis=-1)
+    assert np.max(np.abs(R.i1_series(u, k) - i1)) < 5e-3
 
 
 def test_kernel_steady_limit():

@@ -80,13 +80,13 @@ def test_cli_aero_dlm(tmp_path, capsys):
 
     case = tmp_path / "case.yaml"
     case.write_text("name: tiny\ngeometry: {planform: agard445}\noutput: {plots: false}\n"
-                    "flutter: {points: experiment, dlm: {n_span: 6, n_chord: 4, n_k: 12}}\n")
+                    "flutter: {points: experiment, experiment: 'data:agard445/flutter_experiment.csv', b_s: 0.27935, omega_alpha: 239.3, dlm: {n_span: 6, n_chord: 4, n_k: 12}}\n")
     assert main(["flutter", str(case), "-o", str(tmp_path / "a"), "-q", "--aero", "dlm", "--mach", "0.678"]) == 0
     row = read_boundary_csv(tmp_path / "a" / "flutter_boundary.csv")[0]
     assert row["status"] == "ok" and 0.35 < row["fsi"] < 0.5
     assert main(["flutter", str(case), "-o", str(tmp_path / "b"), "-q", "--aero", "dlm", "--mach", "1.141"]) == 3
     assert "subsonic only" in capsys.readouterr().err
     case.write_text("name: tiny\ngeometry: {planform: agard445}\n"
-                    "flutter: {points: experiment, dlm: {k_min: 2.0, k_max: 1.0}}\n")
+                    "flutter: {points: experiment, experiment: 'data:agard445/flutter_experiment.csv', b_s: 0.27935, omega_alpha: 239.3, dlm: {k_min: 2.0, k_max: 1.0}}\n")
     assert main(["flutter", str(case), "-o", str(tmp_path / "c"), "-q", "--aero", "dlm"]) == 2
     assert "k_min" in capsys.readouterr().err

@@ -7,9 +7,11 @@ no zero crossing within the bracket limit) is written as ``status = failed`` wit
 the other points still run.
 
 Outputs in OUTDIR: ``flutter_boundary.csv`` (columns ``mach,fsi,freq_ratio,flutter_speed_m_s,
-flutter_frequency_hz,mass_ratio`` then status, density, the experiment and the errors),
-``damping_M0.960.png`` per Mach, ``flutter_boundary.png`` (FSI and frequency ratio against Mach
-with the experiment) and ``flutter.h5`` (resolved case, every sample's histories; read back by
+flutter_frequency_hz,mass_ratio`` then status, density, the general outputs (EAS, KEAS, dynamic
+pressure, reduced frequency, critical mode, altitude), the case's experiment table row and the
+errors), ``damping_M0.960.png`` per Mach, ``flutter_boundary.png`` (FSI and frequency ratio
+against Mach where the case gives their references, else speed and frequency; the case's
+experiment table overlaid) and ``flutter.h5`` (resolved case, every sample's histories; read back by
 ``store.read_flutter_h5``). ``checkpoints/M0.960.h5``: each point's responses as they finish, which
 ``resume`` replays (an interrupted run loses at most the response it was computing).
 """
@@ -29,15 +31,16 @@ from pathlib import Path
 
 import numpy as np
 
-from .search import FlutterPoint, FlutterProblem, ResponseSettings, find_flutter, load_experiment
+from .search import FlutterPoint, FlutterProblem, ResponseSettings, find_flutter
 from .store import cached_sample, checkpoint_path, fingerprint, load_checkpoint, save_checkpoint, write_point_group
 
-__all__ = ["CSV_COLUMNS", "load_structure", "response_settings", "solve_point", "run_flutter_case", "write_boundary_csv",
+__all__ = ["CSV_COLUMNS", "load_structure", "check_time_steps", "response_settings", "solve_point", "run_flutter_case", "write_boundary_csv",
            "write_flutter_h5", "read_boundary_csv"]
 
 #: the leading columns of flutter_boundary.csv, in this order
 CSV_COLUMNS = ("mach", "fsi", "freq_ratio", "flutter_speed_m_s", "flutter_frequency_hz", "mass_ratio")
-_EXTRA_COLUMNS = ("status", "density_kg_m3", "fsi_experiment", "fsi_error_pct", "freq_ratio_experiment",
+_EXTRA_COLUMNS = ("status", "density_kg_m3", "search", "altitude_m", "eas_m_s", "keas", "dynamic_pressure_pa",
+                  "reduced_frequency", "critical_mode", "mach_of_speed", "fsi_experiment", "fsi_error_pct", "freq_ratio_experiment",
                   "freq_ratio_error_pct", "flutter_speed_experiment_m_s", "structural_g", "n_samples",
                   "wall_time_s", "mean_response_time_s", "message")
 
@@ -93,7 +96,8 @@ def response_settings(f, mach: float) -> ResponseSettings:
     steps = f.steps_per_period
     if mach >= 1.0 and f.steps_per_period_supersonic is not None:
         steps = f.steps_per_period_supersonic
-    return ResponseSettings(steps_per_period=steps, periods=f.periods, max_inner=f.max_inner,
+    return ResponseSettings(steps_per_period=steps, periods=f.periods, max_time_step=f.max_time_step,
+                            max_inner=f.max_inner,
                             inner_tol=f.inner_tol, q_tol=f.q_tol, time_order=f.time_order, integrator=f.integrator,
                             perturbation=f.perturbation, excite_mode=f.excite_mode, skip_fraction=f.skip_fraction,
                             pseudo_levels=f.pseudo_levels, s_top=f.s_top)
@@ -137,7 +141,12 @@ def solve_point(case, base_dir, point, model, *, threads: int | None = None, ver
     replay = (lambda v: cached_sample(saved, v)) if saved else None
     on_sample = (lambda smp: save_checkpoint(checkpoint, stamp, smp)) if checkpoint is not None else None
     try:
-        prob = FlutterProblem.from_case(case.steady_case(point.mach), model, base_dir=base_dir, density=point.density,
+        rho = point.density
+        if rho is None:                       # matched search: start at the ISA density of its altitude
+            from ..atmosphere import isa
+
+            rho = isa(point.altitude_m).density_kg_m3
+        prob = FlutterProblem.from_case(case.steady_case(point.mach), model, base_dir=base_dir, density=rho,
                                         mass_ratio=point.mass_ratio, settings=response_settings(f, point.mach), x0=s.x0)
         levels = prob.pseudo_levels
         if log and levels and f.max_inner < levels:
@@ -150,7 +159,8 @@ def solve_point(case, base_dir, point, model, *, threads: int | None = None, ver
                 f"{prob.time_step(point.velocity_guess)[2]} steps per response")
         fp = find_flutter(prob, point.velocity_guess, growth=f.growth, max_bracket=f.max_bracket,
                           damping_tol=f.damping_tol, speed_rtol=f.speed_rtol, max_samples=f.max_samples,
-                          b_s=f.b_s, omega_alpha=f.omega_alpha, structural_g=s.structural_g, log=log,
+                          b_s=f.b_s, omega_alpha=f.omega_alpha, b_ref=case.reference_semichord(),
+                          structural_g=s.structural_g, search=point.search, altitude_m=point.altitude_m, log=log,
                           replay=replay, on_sample=on_sample)
     except Exception as exc:   # noqa: BLE001 -- one failed point must not stop the others
         fp = FlutterPoint.failed(point, f"{type(exc).__name__}: {exc}", samples=getattr(exc, "samples", []),
@@ -161,13 +171,54 @@ def solve_point(case, base_dir, point, model, *, threads: int | None = None, ver
     if checkpoint is not None:
         save_checkpoint(checkpoint, stamp, fp.samples, fp)
     if log and fp.status == "ok":
-        log(f"M {point.mach:.3f}: flutter at {fp.flutter_speed_m_s:.2f} m/s, {fp.flutter_frequency_hz:.2f} Hz, "
-            f"FSI {fp.fsi:.4f}, freq. ratio {fp.freq_ratio:.4f} ({len(fp.samples)} responses, {fp.wall_time_s:.0f} s)")
+        log(f"M {point.mach:.3f}: {point_summary(fp)} ({len(fp.samples)} responses, {fp.wall_time_s:.0f} s)")
     return fp
 
 
-def _experiment_row(mach):
-    for r in load_experiment():
+def point_summary(fp: FlutterPoint) -> str:
+    """One line: speed, KEAS, q, frequency, k, critical mode; altitude, FSI and ratio where known."""
+    txt = (f"flutter at {fp.flutter_speed_m_s:.2f} m/s ({fp.keas:.1f} KEAS, q {fp.dynamic_pressure_pa:.0f} Pa), "
+           f"{fp.flutter_frequency_hz:.3f} Hz, k {fp.reduced_frequency:.4f}, mode {fp.critical_mode}")
+    if math.isfinite(fp.altitude_m):
+        txt += f", altitude {fp.altitude_m:.1f} m (V / a = {fp.mach_of_speed:.4f})"
+    if math.isfinite(fp.fsi):
+        txt += f", FSI {fp.fsi:.4f}"
+    if math.isfinite(fp.freq_ratio):
+        txt += f", freq. ratio {fp.freq_ratio:.4f}"
+    return txt
+
+
+#: guidelines of the pre-run check (study: examples/pitch_plunge/README.md, examples/agard445/README.md)
+MIN_STEPS_PER_PERIOD = 8
+
+
+def check_time_steps(case, model, points=None) -> list[str]:
+    """Warnings, before any run, for a step the studies call inadequate: a step above 0.6 c_r/U at a
+    point's starting speed (``flutter.max_time_step`` raised above its default) or fewer than
+    8 steps per period of the highest mode (``flutter.steps_per_period``), each naming the field."""
+    from ..run import build_planform
+
+    f = case.flutter
+    c_r = float(build_planform(case.geometry.planform).chord[0])
+    fmax = float(np.max(model.frequencies_hz))
+    default_max = type(f).model_fields["max_time_step"].default
+    out = []
+    for p in points if points is not None else case.resolved_points():
+        steps = f.steps_per_period_supersonic if p.mach >= 1.0 and f.steps_per_period_supersonic else f.steps_per_period
+        field = "steps_per_period_supersonic" if steps is not f.steps_per_period else "steps_per_period"
+        dt = min(1.0 / (steps * fmax), f.max_time_step * c_r / p.velocity_guess) * p.velocity_guess / c_r
+        if dt > default_max * (1 + 1e-9):
+            out.append(f"flutter.max_time_step = {f.max_time_step}: the step at M {p.mach:.3f} and the starting "
+                       f"speed {p.velocity_guess:.1f} m/s is {dt:.2f} c_r/U, above {default_max} c_r/U (the flutter "
+                       "speed is then under-predicted: examples/pitch_plunge/README.md)")
+        if steps < MIN_STEPS_PER_PERIOD:
+            out.append(f"flutter.{field} = {steps}: fewer than {MIN_STEPS_PER_PERIOD} steps per period of the "
+                       f"highest mode ({fmax:.2f} Hz)")
+    return list(dict.fromkeys(out))
+
+
+def _experiment_row(rows, mach):
+    for r in rows:
         if abs(r["mach"] - mach) <= 5e-4:
             return r
     return None
@@ -181,21 +232,25 @@ def _fmt(v):
     return "nan" if not math.isfinite(v) else f"{v:.6g}"
 
 
-def write_boundary_csv(points: list[FlutterPoint], path: Path) -> Path:
-    """flutter_boundary.csv: CSV_COLUMNS first, then status, experiment (table row at the same Mach) and errors %."""
+def write_boundary_csv(points: list[FlutterPoint], path: Path, experiment=()) -> Path:
+    """flutter_boundary.csv: CSV_COLUMNS first, then status, general outputs, the ``experiment``
+    table row at the same Mach (rows of :meth:`FlutterCase.experiment_rows`) and errors %."""
     path = Path(path)
+    nan = math.nan
     with path.open("w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(CSV_COLUMNS + _EXTRA_COLUMNS)
         for p in points:
-            e = _experiment_row(p.mach)
-            fe = e["fsi"] if e else math.nan
-            re_ = e["freq_ratio"] if e else math.nan
+            e = _experiment_row(experiment, p.mach) or {}
+            fe = e.get("fsi", nan)
+            re_ = e.get("freq_ratio", nan)
             rt = [s.wall_time_s for s in p.samples if s.history is not None]
             w.writerow([_fmt(v) for v in (
                 p.mach, p.fsi, p.freq_ratio, p.flutter_speed_m_s, p.flutter_frequency_hz, p.mass_ratio, p.status,
-                p.density, fe, 100.0 * (p.fsi / fe - 1.0), re_, 100.0 * (p.freq_ratio / re_ - 1.0),
-                e["velocity_m_s"] if e else math.nan, p.structural_g, float(len(p.samples)), p.wall_time_s,
+                p.density, p.search, p.altitude_m, p.eas_m_s, p.keas, p.dynamic_pressure_pa, p.reduced_frequency,
+                float(p.critical_mode), p.mach_of_speed,
+                fe, 100.0 * (p.fsi / fe - 1.0), re_, 100.0 * (p.freq_ratio / re_ - 1.0),
+                e.get("velocity_m_s", nan), p.structural_g, float(len(p.samples)), p.wall_time_s,
                 float(np.mean(rt)) if rt else math.nan)] + [p.message.replace("\n", " ")])
     return path
 
@@ -282,6 +337,9 @@ def run_flutter_case(case, base_dir, outdir, *, mach: list[float] | None = None,
     """
     points = case.resolved_points(mach)
     model = load_structure(case.structure, base_dir)
+    if verbose:
+        for msg in check_time_steps(case, model, points):
+            print(f"warning: {msg}", flush=True)
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
     workers = max(1, min(int(workers), len(points)))
@@ -305,7 +363,8 @@ def run_flutter_case(case, base_dir, outdir, *, mach: list[float] | None = None,
             futs = [ex.submit(solve_point, case, base_dir, p, model, threads=threads, verbose=verbose,
                               checkpoint=checkpoint_path(outdir, p.mach), resume=resume) for p in points]
             results = _collect(points, futs)
-    write_boundary_csv(results, outdir / "flutter_boundary.csv")
+    experiment = case.experiment_rows()
+    write_boundary_csv(results, outdir / "flutter_boundary.csv", experiment)
     write_flutter_h5(results, outdir / "flutter.h5", case)
     if case.output.plots:
         from ..plotting.flutter import plot_boundary, plot_damping
@@ -313,5 +372,6 @@ def run_flutter_case(case, base_dir, outdir, *, mach: list[float] | None = None,
         for p in results:
             if p.samples:
                 plot_damping(p, outdir / f"damping_M{p.mach:.3f}.png")
-        plot_boundary(results, outdir / "flutter_boundary.png", experiment=load_experiment())
+        plot_boundary(results, outdir / "flutter_boundary.png", experiment=experiment,
+                      experiment_label=case.flutter.experiment_label, title=case.output.title or case.name)
     return results

@@ -19,9 +19,18 @@ modes kept, i.e. ``dt = dt_s U / c_r`` in c_r/U; the record is ``periods / f_min
 at least that many periods). The number of steps ``periods * steps_per_period * f_max / f_min`` is
 independent of the speed and the Mach number.
 
-Reference quantities (data file header ``data/agard445/flutter_experiment.csv``):
-flutter speed index ``fsi = V / (b_s omega_alpha sqrt(mu))``, frequency ratio
-``omega_f / omega_alpha``, b_s = 0.27935 m, omega_alpha = 239.3 rad/s.
+Safe step (:meth:`FlutterProblem.time_step`): the step is also bounded in flow time,
+``dt <= max_time_step`` c_r/U (default 0.6: examples/pitch_plunge/README.md has the study), since a
+wing fluttering at a low reduced frequency has structural periods of hundreds of c_r/U; the record
+covers ``periods`` periods of the lowest of f_min and the flutter-frequency estimate (the critical
+frequency of the previous response of the search).
+
+Reference quantities come from the case: flutter speed index ``fsi = V / (b_s omega_alpha
+sqrt(mu))`` and frequency ratio ``omega_f / omega_alpha`` only where b_s, omega_alpha (and mu) are
+given; always the true and equivalent air speed, dynamic pressure, frequency, reduced frequency
+``k = omega_f b_ref / V`` and the critical mode. A matched point (``search = "matched"``) holds the
+Mach number and varies the ISA altitude: each response is at V = M a(h), rho = rho(h), the search
+variable being the equivalent air speed (monotone in h at fixed M).
 """
 
 from __future__ import annotations
@@ -29,7 +38,6 @@ from __future__ import annotations
 import csv
 import inspect
 import math
-import re
 import time as _time
 from dataclasses import dataclass, field
 from importlib import resources
@@ -44,46 +52,53 @@ from .identify import IdentificationError, IdentifiedMode, logarithmic_decrement
 __all__ = [
     "ResponseSettings", "FlutterProblem", "DampingSample", "FlutterPoint", "FlutterSearchError",
     "response_damping", "find_flutter", "find_zero_crossing", "identify_coupled_modes",
-    "flutter_speed_index", "frequency_ratio", "load_experiment", "B_S", "OMEGA_ALPHA",
+    "flutter_speed_index", "frequency_ratio", "load_experiment", "point_quantities", "MAX_TIME_STEP",
 ]
 
 
-# ---- the experiment table -----------------------------------------------------------------------
+# ---- reference quantities ----------------------------------------------------------------------
 
-def _experiment_file():
-    return resources.files("aerotsd").joinpath("data", "agard445", "flutter_experiment.csv")
-
-
-def _header_constants() -> tuple[float, float]:
-    text = _experiment_file().read_text()
-    b = re.search(r"b_s\s*=\s*([0-9.eE+-]+)\s*m", text)
-    w = re.search(r"omega_alpha\s*=\s*([0-9.eE+-]+)\s*rad/s", text)
-    if not (b and w):
-        raise ValueError("data/agard445/flutter_experiment.csv: header must state 'b_s = ... m' and "
-                         "'omega_alpha = ... rad/s'")
-    return float(b.group(1)), float(w.group(1))
-
-
-#: reference semichord b_s (m) and torsion frequency omega_alpha (rad/s) of the AGARD 445.6 FSI
-B_S, OMEGA_ALPHA = _header_constants()
-
-
-def load_experiment() -> list[dict]:
-    """Rows of ``flutter_experiment.csv`` as dicts of floats (SI: kg/m^3, m/s; fsi, freq_ratio, mu)."""
-    with _experiment_file().open() as fh:
+def load_experiment(path) -> list[dict]:
+    """Rows of an experiment table (CSV, ``#`` comment lines, a header line) as dicts of floats.
+    ``path``: a file, or ``data:NAME/FILE.csv`` for a table shipped in the package's data folder."""
+    if isinstance(path, str) and path.startswith("data:"):
+        fh = resources.files("aerotsd").joinpath("data", *path[5:].split("/")).open()
+    else:
+        fh = open(path)
+    with fh:
         rows = [r for r in csv.reader(fh) if r and not r[0].lstrip().startswith("#")]
     head = [h.strip() for h in rows[0]]
     return [dict(zip(head, map(float, r))) for r in rows[1:]]
 
 
-def flutter_speed_index(velocity, mass_ratio, b_s: float = B_S, omega_alpha: float = OMEGA_ALPHA):
+def flutter_speed_index(velocity, mass_ratio, b_s: float, omega_alpha: float):
     """V / (b_s omega_alpha sqrt(mu)); V in m/s, b_s in m, omega_alpha in rad/s."""
     return np.asarray(velocity, float) / (b_s * omega_alpha * np.sqrt(np.asarray(mass_ratio, float)))
 
 
-def frequency_ratio(frequency_hz, omega_alpha: float = OMEGA_ALPHA):
+def frequency_ratio(frequency_hz, omega_alpha: float):
     """omega_f / omega_alpha with omega_f = 2 pi f (f in Hz, omega_alpha in rad/s)."""
     return 2.0 * math.pi * np.asarray(frequency_hz, float) / omega_alpha
+
+
+def point_quantities(velocity: float, density: float, frequency_hz: float, b_ref: float, *, mach: float,
+                     mass_ratio: float | None = None, b_s: float | None = None, omega_alpha: float | None = None,
+                     altitude_m: float | None = None) -> dict:
+    """The general outputs of a flutter point (SI): EAS (m/s) and KEAS, dynamic pressure (Pa),
+    reduced frequency k = omega_f b_ref / V; fsi and freq_ratio only with their references (else NaN);
+    at a known ISA altitude its speed of sound and the Mach number of the speed, V / a(h)."""
+    from ..atmosphere import KNOT, equivalent_airspeed, isa
+
+    nan = math.nan
+    eas = float(equivalent_airspeed(velocity, density))
+    a = isa(altitude_m).speed_of_sound_m_s if altitude_m is not None and math.isfinite(altitude_m) else nan
+    return dict(eas_m_s=eas, keas=eas / KNOT, dynamic_pressure_pa=0.5 * density * velocity ** 2,
+                reduced_frequency=2.0 * math.pi * frequency_hz * b_ref / velocity,
+                fsi=float(flutter_speed_index(velocity, mass_ratio, b_s, omega_alpha))
+                if (mass_ratio and b_s and omega_alpha) else nan,
+                freq_ratio=float(frequency_ratio(frequency_hz, omega_alpha)) if omega_alpha else nan,
+                speed_of_sound_m_s=a, mach_of_speed=velocity / a if math.isfinite(a) else nan,
+                altitude_m=nan if altitude_m is None else float(altitude_m))
 
 
 # ---- results ------------------------------------------------------------------------------------
@@ -103,8 +118,12 @@ class DampingSample:
     velocity (m/s); damping_ratio and frequency_hz of the critical (least damped) mode;
     modes: all aeroelastic modes kept (IdentifiedMode, amplitude = largest normalised residue over
     the generalised coordinates); history: the response; dt in c_r/U, dt_s in s;
-    log_decrement_damping: cross-check on the coordinate the critical mode dominates (None if no
-    coordinate is dominated by it); error: set when the response failed (damping is then NaN);
+    log_decrement_damping: cross-check, the logarithmic decrement of the coordinate where the critical
+    mode is largest after the other identified modes are subtracted (None if that signal has too
+    few peaks); density (kg/m^3) of the response (varies in a matched search); search_value: the
+    variable of the search (V, or the EAS of a matched search); inner_mean: mean internal iterations
+    per step, inner_at_max: fraction of steps that used all max_inner of them (not converged
+    earlier: a stalled inner iteration when large); error: set when the response failed (damping is then NaN);
     note: set when the damping comes from a record cut short (the flow diverged after the
     response had grown: identified from the steps before, kept only if it shows growth).
     """
@@ -121,6 +140,10 @@ class DampingSample:
     log_decrement_damping: float | None = None
     error: str | None = None
     note: str | None = None
+    density: float = math.nan
+    search_value: float = math.nan
+    inner_mean: float = math.nan
+    inner_at_max: float = math.nan
 
 
 @dataclass
@@ -129,7 +152,11 @@ class FlutterPoint:
 
     flutter_speed_m_s, flutter_frequency_hz: zero of the critical damping, linearly interpolated
     between the two closest samples of opposite sign; fsi = V / (b_s omega_alpha sqrt(mu)) (NaN
-    without a mass ratio); freq_ratio = omega_f / omega_alpha; samples: every response, in the order
+    without a mass ratio or the references); freq_ratio = omega_f / omega_alpha (NaN without
+    omega_alpha); eas_m_s, keas, dynamic_pressure_pa, reduced_frequency (omega_f b_ref / V),
+    critical_mode (1-based in-vacuo mode that dominates the flutter mode), altitude_m (ISA; the
+    flutter altitude of a matched search), speed_of_sound_m_s and mach_of_speed = V / a (where the
+    altitude is known), search ("density" or "matched"); samples: every response, in the order
     computed. status "ok" or "failed" (then message says why and the speed is NaN).
     """
 
@@ -146,14 +173,25 @@ class FlutterPoint:
     structural_g: float = 0.0
     wall_time_s: float = 0.0
     steady_wall_time_s: float = 0.0
+    eas_m_s: float = math.nan
+    keas: float = math.nan
+    dynamic_pressure_pa: float = math.nan
+    reduced_frequency: float = math.nan
+    critical_mode: int = 0
+    altitude_m: float = math.nan
+    speed_of_sound_m_s: float = math.nan
+    mach_of_speed: float = math.nan
+    search: str = "density"
 
     @classmethod
     def failed(cls, point, message: str, *, samples=(), structural_g: float = 0.0) -> "FlutterPoint":
         """The failed point of a flutter point spec (mach, density, mass_ratio): NaN results, the reason."""
         nan = math.nan
-        return cls(mach=point.mach, density=point.density, mass_ratio=point.mass_ratio, flutter_speed_m_s=nan,
+        rho = nan if point.density is None else point.density
+        return cls(mach=point.mach, density=rho, mass_ratio=point.mass_ratio, flutter_speed_m_s=nan,
                    flutter_frequency_hz=nan, fsi=nan, freq_ratio=nan, samples=list(samples), status="failed",
-                   message=message, structural_g=structural_g)
+                   message=message, structural_g=structural_g, search=getattr(point, "search", "density"),
+                   altitude_m=nan if getattr(point, "altitude_m", None) is None else point.altitude_m)
 
 
 # ---- identification -----------------------------------------------------------------------------
@@ -225,7 +263,9 @@ class ResponseSettings:
     """How each coupled response is run and analysed.
 
     steps_per_period : flow (and structural) steps per period of the highest in-vacuo mode kept.
-    periods : record length in periods of the lowest in-vacuo mode.
+    max_time_step : largest flow step in c_r/U (the step is the smaller of the two bounds).
+    periods : record length in periods of the lowest in-vacuo mode (or of the flutter-frequency
+        estimate, if lower).
     max_inner, inner_tol, q_tol, time_order, integrator : passed to ``aeroelastic_response``.
     perturbation : initial velocity of mode ``excite_mode`` (1-based) such that, undamped, its
         largest normal deflection would reach ``perturbation`` root chords.
@@ -238,6 +278,7 @@ class ResponseSettings:
 
     steps_per_period: int = 12
     periods: float = 3.0
+    max_time_step: float = 0.6
     max_inner: int = 12
     inner_tol: float = 1e-3
     q_tol: float = 1e-6
@@ -336,23 +377,28 @@ class FlutterProblem:
         """Put the saved steady flow state back into the solver."""
         _restore_state(self.solver, self._state)
 
-    def time_step(self, velocity: float) -> tuple[float, float, int]:
-        """(dt in c_r/U, dt_s in s, number of steps) for ``velocity`` (m/s); see the module docstring."""
+    def time_step(self, velocity: float, f_estimate: float | None = None) -> tuple[float, float, int]:
+        """(dt in c_r/U, dt_s in s, number of steps) for ``velocity`` (m/s); ``f_estimate`` (Hz): the
+        flutter-frequency estimate (module docstring)."""
         f = self.model.frequencies_hz
         s = self.settings
-        dt_s = 1.0 / (s.steps_per_period * float(f.max()))
-        n = int(math.ceil(s.periods * s.steps_per_period * float(f.max() / f.min())))
+        dt_s = min(1.0 / (s.steps_per_period * float(f.max())), s.max_time_step * self.c_ref / velocity)
+        f_rec = float(f.min()) if not f_estimate or not math.isfinite(f_estimate) else min(float(f.min()), f_estimate)
+        n = int(math.ceil(s.periods / (f_rec * dt_s) - 1e-9))
         return dt_s * velocity / self.c_ref, dt_s, n
 
-    def response(self, velocity: float, log=None, history: AeroelasticHistory | None = None) -> AeroelasticHistory:
-        """Coupled response at ``velocity`` (m/s) from the restored steady state; ``history`` (optional)
-        is filled step by step, so it keeps the steps before a divergence."""
-        dt, _, n = self.time_step(velocity)
+    def response(self, velocity: float, log=None, history: AeroelasticHistory | None = None,
+                 density: float | None = None, f_estimate: float | None = None) -> AeroelasticHistory:
+        """Coupled response at ``velocity`` (m/s) and ``density`` (default: the problem's) from the
+        restored steady state; ``history`` (optional) is filled step by step, so it keeps the steps
+        before a divergence."""
+        dt, _, n = self.time_step(velocity, f_estimate)
         s = self.settings
         kw = {k: getattr(s, k) for k in ("pseudo_levels", "s_top") if getattr(s, k) is not None}
         self.restore()
+        rho = self.density if density is None else float(density)
         return aeroelastic_response(self.solver, self.bc, self.modes, self.model, velocity=velocity,
-                                    density=self.density, c_ref=self.c_ref, dt=dt, n_steps=n, q0dot=self.q0dot,
+                                    density=rho, c_ref=self.c_ref, dt=dt, n_steps=n, q0dot=self.q0dot,
                                     integrator=s.integrator, time_order=s.time_order, max_inner=s.max_inner,
                                     inner_tol=s.inner_tol, q_tol=s.q_tol, log=log, history=history, **kw)
 
@@ -362,8 +408,14 @@ class FlutterProblem:
 GROWTH_CUT = 10.0
 
 
-def response_damping(problem: FlutterProblem, velocity: float, log=None) -> DampingSample:
-    """Run one response at ``velocity`` (m/s) and return its critical (least damped) mode.
+#: a response whose steps used all max_inner internal iterations this often is reported as stalled
+INNER_STALL_FRACTION = 0.5
+
+
+def response_damping(problem: FlutterProblem, velocity: float, log=None, *, density: float | None = None,
+                     f_estimate: float | None = None) -> DampingSample:
+    """Run one response at ``velocity`` (m/s) and ``density`` (default: the problem's) and return its
+    critical (least damped) mode; ``f_estimate`` sets the record (:meth:`FlutterProblem.time_step`).
 
     A diverged flow solution or an unidentifiable record gives a sample with NaN damping and
     ``error`` set (no exception). Exception: when the flow diverges after at least one period of
@@ -373,17 +425,25 @@ def response_damping(problem: FlutterProblem, velocity: float, log=None) -> Damp
     ``note`` saying so.
     """
     s = problem.settings
-    dt, dt_s, n = problem.time_step(velocity)
+    dt, dt_s, n = problem.time_step(velocity, f_estimate)
     t0 = _time.perf_counter()
+    rho = problem.density if density is None else float(density)
     smp = DampingSample(velocity=float(velocity), damping_ratio=math.nan, frequency_hz=math.nan, dt=dt, dt_s=dt_s,
-                        n_steps=n)
+                        n_steps=n, density=rho, search_value=float(velocity))
     h = AeroelasticHistory()
     diverged = None
     try:
-        problem.response(velocity, history=h)
+        problem.response(velocity, history=h, density=rho, f_estimate=f_estimate)
     except SolverDivergence as exc:
         diverged = f"flow diverged: {exc}"
     smp.history, smp.wall_time_s = h, _time.perf_counter() - t0
+    if h.inner:
+        inner = np.asarray(h.inner)
+        smp.inner_mean, smp.inner_at_max = float(inner.mean()), float(np.mean(inner >= s.max_inner))
+        if log and smp.inner_at_max > INNER_STALL_FRACTION:
+            log(f"  M {problem.mach:.3f}  V {velocity:7.2f} m/s: warning: {100 * smp.inner_at_max:.0f} % of the "
+                f"steps used all flutter.max_inner = {s.max_inner} internal iterations without meeting "
+                f"flutter.inner_tol / q_tol (stalled inner iteration)")
     f = problem.model.frequencies_hz
     q = h.arrays()["q"]
     if diverged:
@@ -417,21 +477,34 @@ def response_damping(problem: FlutterProblem, velocity: float, log=None) -> Damp
             return smp
         smp.note = diverged + f"; identified from the first {len(q)} of the {len(h.q)} steps before"
     smp.modes, smp.damping_ratio, smp.frequency_hz = modes, crit.damping_ratio, crit.frequency_hz
-    # cross-check: log decrement on the coordinate the critical mode dominates (>= 90 % of its modal amplitude)
-    share = amps[k] / np.maximum(amps.sum(axis=0), 1e-300)
-    c = int(np.argmax(share))
-    if share[c] >= 0.9:
-        try:
-            n0 = int(s.skip_fraction * q.shape[0])
-            smp.log_decrement_damping = logarithmic_decrement(q[n0:, c], dt_s).modes[0].damping_ratio
-        except IdentificationError:
-            pass
+    smp.log_decrement_damping = _log_decrement_check(q, dt_s, modes, k, s.skip_fraction)
     if log:
         ld = "" if smp.log_decrement_damping is None else f" (log dec {smp.log_decrement_damping:+.4f})"
         cut = "" if smp.note is None else f"; flow diverged at step {len(h.q) + 1}, identified before it"
         log(f"  M {problem.mach:.3f}  V {velocity:7.2f} m/s: critical mode {crit.frequency_hz:6.2f} Hz, "
             f"damping {crit.damping_ratio:+.4f}{ld}; {len(h.q)} steps{cut}, {smp.wall_time_s:.1f} s")
     return smp
+
+
+def _log_decrement_check(q: np.ndarray, dt_s: float, modes, k: int, skip_fraction: float) -> float | None:
+    """Logarithmic decrement of the critical mode ``modes[k]``: on each coordinate, the other
+    identified modes are fitted (with the critical one) by least squares on their known poles and
+    subtracted; the coordinate where the critical mode's part is largest is kept. A clean one-mode
+    signal then gives its damping independently of the pencil's estimate (None: too few peaks)."""
+    n0 = int(skip_fraction * q.shape[0])
+    y = q[n0:]
+    t = np.arange(y.shape[0]) * dt_s
+    s_all = [complex(m.decay_rate, 2 * math.pi * m.damped_frequency_hz) for m in modes]
+    basis = np.column_stack([np.ones_like(t)] + [f(np.exp(sk * t)) for sk in s_all for f in (np.real, np.imag)])
+    coef, *_ = np.linalg.lstsq(basis, y, rcond=None)
+    ck = coef[1 + 2 * k:3 + 2 * k]                          # the critical mode's columns
+    part = basis[:, 1 + 2 * k:3 + 2 * k] @ ck
+    c = int(np.argmax(np.max(np.abs(part), axis=0)))
+    others = y[:, c] - basis @ coef[:, c] + part[:, c]      # residual + the critical mode's part
+    try:
+        return float(logarithmic_decrement(others, dt_s).modes[0].damping_ratio)
+    except IdentificationError:
+        return None
 
 
 # ---- bracketing and refinement ------------------------------------------------------------------
@@ -549,8 +622,9 @@ def _tracked_damping(stable: DampingSample, unstable: DampingSample) -> float:
     return _tracked_mode(stable, unstable)[0]
 
 
-def _tracked_root(samples, match: float = 0.25) -> tuple[float, float]:
-    """Flutter speed and frequency between the closest stable / unstable pair of samples.
+def _tracked_root(samples, match: float = 0.25, key=lambda s: s.velocity) -> tuple[float, float]:
+    """Flutter speed (``key``: the search variable) and frequency between the closest stable /
+    unstable pair of samples.
 
     The critical mode can differ between the two (another mode least damped below flutter): on
     the stable side the mode nearest in frequency (within ``match``, relative) to the unstable
@@ -561,62 +635,123 @@ def _tracked_root(samples, match: float = 0.25) -> tuple[float, float]:
     neg = [s for s in ok if s.damping_ratio <= 0.0]
     if not pos or not neg:
         raise FlutterSearchError("no pair of responses of opposite damping sign", samples)
-    a, b = min(((p, n) for p in pos for n in neg), key=lambda pn: abs(pn[0].velocity - pn[1].velocity))
+    a, b = min(((p, n) for p in pos for n in neg), key=lambda pn: abs(key(pn[0]) - key(pn[1])))
     za, fa = _tracked_mode(a, b, match)
     w = za / (za - b.damping_ratio)
-    return a.velocity + w * (b.velocity - a.velocity), fa + w * (b.frequency_hz - fa)
+    return key(a) + w * (key(b) - key(a)), fa + w * (b.frequency_hz - fa)
+
+
+def matched_state(mach: float, eas: float) -> tuple[float, float, float]:
+    """(altitude m, true speed m/s, density kg/m^3) of the ISA point at Mach ``mach`` whose
+    equivalent air speed is ``eas``: q = rho0 EAS^2 / 2 = gamma p M^2 / 2 gives the pressure,
+    hence the altitude; V = M a(h)."""
+    from ..atmosphere import GAMMA, RHO0, altitude_from_pressure, isa
+
+    p = RHO0 * eas * eas / (GAMMA * mach * mach)
+    h = altitude_from_pressure(p)
+    at = isa(h)
+    return h, mach * at.speed_of_sound_m_s, at.density_kg_m3
+
+
+def _critical_mode(problem, samples, f_flutter: float) -> int:
+    """1-based in-vacuo mode whose coordinate carries most of the flutter mode in the unstable
+    sample nearest the flutter point (largest |q_r| sqrt(K_r) of the mode at that frequency)."""
+    bad = [s for s in samples if math.isfinite(s.damping_ratio) and s.damping_ratio <= 0 and s.history is not None]
+    if not bad:
+        return 0
+    s = min(bad, key=lambda s: abs(s.damping_ratio))
+    q = np.asarray(s.history.q, float)
+    if q.ndim != 2 or q.shape[0] < 8:
+        return 0
+    n0 = int(problem.settings.skip_fraction * q.shape[0])
+    t = np.arange(q.shape[0] - n0) * s.dt_s
+    z = np.exp(-2j * math.pi * f_flutter * t)                 # projection on the flutter frequency
+    amp = np.abs(z @ q[n0:]) * np.sqrt(problem.model.generalized_stiffnesses)
+    return int(np.argmax(amp)) + 1
 
 
 def find_flutter(problem: FlutterProblem, v_guess: float, *, growth: float = 1.1, max_bracket: int = 8,
                  damping_tol: float = 1e-3, speed_rtol: float = 5e-3, max_samples: int = 14,
-                 b_s: float = B_S, omega_alpha: float = OMEGA_ALPHA, structural_g: float | None = None,
+                 b_s: float | None = None, omega_alpha: float | None = None, b_ref: float | None = None,
+                 structural_g: float | None = None, search: str = "density", altitude_m: float | None = None,
                  log=None, replay=None, on_sample=None) -> FlutterPoint:
-    """Flutter point of ``problem`` by :func:`find_zero_crossing` on the critical damping(V).
+    """Flutter point of ``problem`` by :func:`find_zero_crossing` on the critical damping.
 
-    The reported speed and frequency interpolate one mode between the closest stable and unstable
-    responses (:func:`_tracked_root`).
+    ``search = "density"``: speed varied at the problem's Mach number and density (``altitude_m``,
+    if given, is that density's ISA altitude, for the outputs); ``"matched"``: the ISA altitude
+    varied at the problem's Mach number, V = M a(h) and rho = rho(h) (:func:`matched_state`), the
+    search variable being the equivalent air speed (so ``damping_tol``, ``speed_rtol`` and
+    ``growth`` apply to it), started from ``altitude_m`` (``v_guess`` is not used).
+    The reported point interpolates one mode between the closest stable and unstable responses
+    (:func:`_tracked_root`) in the search variable.
 
     v_guess (m/s) starts the bracket (expanded by ``growth`` per step, ``max_bracket`` steps);
     refined to |damping| < ``damping_tol`` or a bracket narrower than ``speed_rtol``.
-    b_s (m) and omega_alpha (rad/s) define fsi and freq_ratio (defaults: the data file header).
+    b_s (m) and omega_alpha (rad/s) define fsi and freq_ratio (NaN where not given); b_ref (m,
+    default half the root chord) the reduced frequency.
     Raises :class:`FlutterSearchError` (its ``samples`` hold the responses) when there is no point.
     ``replay(v) -> DampingSample | None``: a saved response at speed v, used instead of computing it
     (resuming from a checkpoint); ``on_sample(samples)`` is called after every response.
     """
+    from ..atmosphere import equivalent_airspeed
+
+    if search not in ("density", "matched"):
+        raise ValueError(f"search: must be 'density' or 'matched', got {search!r}")
     t0 = _time.perf_counter()
     samples: list[DampingSample] = []
+    M = problem.mach
 
-    def damping(v):
+    def state(x):
+        if search == "matched":
+            return matched_state(M, x)
+        return altitude_m, x, problem.density
+
+    def damping(x):
+        _, v, rho = state(x)
         smp = replay(v) if replay is not None else None
         if smp is None:
-            smp = response_damping(problem, v, log=log)
+            f_est = next((p.frequency_hz for p in reversed(samples) if math.isfinite(p.frequency_hz)), None)
+            smp = response_damping(problem, v, log=log, density=rho, f_estimate=f_est)
         elif log:
-            log(f"  M {problem.mach:.3f}  V {v:7.2f} m/s: damping {smp.damping_ratio:+.4f} (saved response)")
+            log(f"  M {M:.3f}  V {v:7.2f} m/s: damping {smp.damping_ratio:+.4f} (saved response)")
+        smp.search_value, smp.density = float(x), float(rho)
         samples.append(smp)
         if on_sample is not None:
             on_sample(samples)
-        by_speed[float(v)] = smp
+        by_x[float(x)] = smp
         if smp.error and log:
-            log(f"  M {problem.mach:.3f}  V {v:7.2f} m/s: {smp.error}")
+            log(f"  M {M:.3f}  V {v:7.2f} m/s: {smp.error}")
         return smp.damping_ratio
 
-    def revalue(v, v_other):
-        s, o = by_speed[v], by_speed[v_other]
+    def revalue(x, x_other):
+        s, o = by_x[x], by_x[x_other]
         return _tracked_damping(s, o) if s.damping_ratio > 0.0 >= o.damping_ratio else s.damping_ratio
 
-    by_speed: dict[float, DampingSample] = {}
+    by_x: dict[float, DampingSample] = {}
+    if search == "matched":
+        from ..atmosphere import isa
+
+        if altitude_m is None:
+            raise ValueError("altitude_m: a matched search starts from an altitude (m)")
+        at = isa(altitude_m)
+        x_guess = float(equivalent_airspeed(M * at.speed_of_sound_m_s, at.density_kg_m3))
+    else:
+        x_guess = float(v_guess)
     try:
-        find_zero_crossing(damping, v_guess, growth=growth, max_bracket=max_bracket, f_tol=damping_tol,
+        find_zero_crossing(damping, x_guess, growth=growth, max_bracket=max_bracket, f_tol=damping_tol,
                            x_rtol=speed_rtol, max_evals=max_samples, revalue=revalue)
     except FlutterSearchError as exc:
         bad = [s for s in samples if s.error]
         msg = str(exc).replace("evaluation at", "response at") + (f": {bad[-1].error}" if bad else "")
-        raise FlutterSearchError(f"M = {problem.mach}: {msg}", samples) from None
-    V, f = _tracked_root(samples)
+        raise FlutterSearchError(f"M = {M}: {msg}", samples) from None
+    x, f = _tracked_root(samples, key=lambda s: s.search_value)
+    h, V, rho = state(x)
     g = structural_g if structural_g is not None else float(2.0 * np.max(problem.model.damping_ratios))
     mu = problem.mass_ratio
-    return FlutterPoint(mach=problem.mach, density=problem.density, mass_ratio=mu, flutter_speed_m_s=V,
-                        flutter_frequency_hz=f,
-                        fsi=float(flutter_speed_index(V, mu, b_s, omega_alpha)) if mu else math.nan,
-                        freq_ratio=float(frequency_ratio(f, omega_alpha)), samples=samples, structural_g=g,
-                        wall_time_s=_time.perf_counter() - t0, steady_wall_time_s=problem.steady_wall_time_s)
+    b = 0.5 * problem.c_ref if b_ref is None else float(b_ref)
+    qty = point_quantities(V, rho, f, b, mach=M, mass_ratio=mu, b_s=b_s, omega_alpha=omega_alpha, altitude_m=h)
+    return FlutterPoint(mach=M, density=rho, mass_ratio=mu, flutter_speed_m_s=V, flutter_frequency_hz=f,
+                        samples=samples, structural_g=g, wall_time_s=_time.perf_counter() - t0,
+                        steady_wall_time_s=problem.steady_wall_time_s, critical_mode=_critical_mode(problem, samples, f),
+                        search=search, **qty)
+

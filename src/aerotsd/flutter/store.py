@@ -30,14 +30,18 @@ __all__ = ["write_point_group", "read_point_group", "read_flutter_h5", "checkpoi
 
 _POINT_FLOATS = ("mach", "density", "flutter_speed_m_s", "flutter_frequency_hz", "fsi", "freq_ratio",
                  "structural_g", "wall_time_s", "steady_wall_time_s")
+#: written since the general outputs (issue 11); NaN when reading an earlier file
+_POINT_FLOATS_NEW = ("eas_m_s", "keas", "dynamic_pressure_pa", "reduced_frequency", "altitude_m",
+                     "speed_of_sound_m_s", "mach_of_speed")
 _SAMPLE_FLOATS = ("velocity", "damping_ratio", "frequency_hz", "dt", "dt_s", "wall_time_s")
+_SAMPLE_FLOATS_NEW = ("density", "search_value", "inner_mean", "inner_at_max")
 _MODE_FIELDS = ("frequency_hz", "omega_rad_s", "damped_frequency_hz", "damping_ratio", "decay_rate", "amplitude",
                 "phase_rad")
 _HISTORY = ("t", "q", "qdot", "Q", "CL", "inner")
 
 
 def write_sample(g, s: DampingSample) -> None:
-    for k in _SAMPLE_FLOATS:
+    for k in _SAMPLE_FLOATS + _SAMPLE_FLOATS_NEW:
         g.attrs[k] = float(getattr(s, k))
     g.attrs["n_steps"] = int(s.n_steps)
     g.attrs["log_decrement_damping"] = math.nan if s.log_decrement_damping is None else s.log_decrement_damping
@@ -65,6 +69,7 @@ def read_sample(g) -> DampingSample:
     a = g.attrs
     ld = float(a.get("log_decrement_damping", math.nan))
     s = DampingSample(**{k: float(a[k]) for k in _SAMPLE_FLOATS}, n_steps=int(a["n_steps"]),
+                      **{k: float(a.get(k, math.nan)) for k in _SAMPLE_FLOATS_NEW},
                       modes=tuple(_mode(d) for d in json.loads(a.get("modes", "[]"))),
                       log_decrement_damping=None if math.isnan(ld) else ld,
                       error=str(a.get("error", "")) or None, note=str(a.get("note", "")) or None)
@@ -87,8 +92,9 @@ def _read_samples(g) -> list[DampingSample]:
 
 
 def write_point_group(g, p: FlutterPoint) -> None:
-    for k in _POINT_FLOATS:
+    for k in _POINT_FLOATS + _POINT_FLOATS_NEW:
         g.attrs[k] = float(getattr(p, k))
+    g.attrs["critical_mode"], g.attrs["search"] = int(p.critical_mode), p.search
     g.attrs["mass_ratio"] = math.nan if p.mass_ratio is None else float(p.mass_ratio)
     g.attrs["status"], g.attrs["message"] = p.status, p.message
     _write_samples(g, p.samples)
@@ -98,6 +104,8 @@ def read_point_group(g) -> FlutterPoint:
     a = g.attrs
     mu = float(a["mass_ratio"])
     return FlutterPoint(**{k: float(a[k]) for k in _POINT_FLOATS}, mass_ratio=None if math.isnan(mu) else mu,
+                        **{k: float(a.get(k, math.nan)) for k in _POINT_FLOATS_NEW},
+                        critical_mode=int(a.get("critical_mode", 0)), search=str(a.get("search", "density")),
                         samples=_read_samples(g), status=str(a["status"]), message=str(a["message"]))
 
 
@@ -119,8 +127,10 @@ def fingerprint(case_yaml: str, point) -> str:
     """sha256 of the resolved case, the point (Mach, density, mass ratio, first speed) and the version."""
     from .. import __version__
 
-    key = json.dumps([__version__, case_yaml, float(point.mach), float(point.density),
-                      None if point.mass_ratio is None else float(point.mass_ratio), float(point.velocity_guess)])
+    key = json.dumps([__version__, case_yaml, float(point.mach), None if point.density is None else float(point.density),
+                      None if point.mass_ratio is None else float(point.mass_ratio), float(point.velocity_guess)]
+                     + ([point.search, point.altitude_m] if getattr(point, "search", "density") != "density"
+                        or getattr(point, "altitude_m", None) is not None else []))
     return hashlib.sha256(key.encode()).hexdigest()
 
 

@@ -1,16 +1,19 @@
 """Flutter case files (``aerotsd flutter``): YAML validated by pydantic; errors name the field.
 
 Geometry, grid, block and steady controls are the classes of :mod:`aerotsd.io.case`; the Mach
-number is per flutter point. Example: ``examples/agard445/flutter.yaml``.
+number is per flutter point. Lengths of a flutter case are metres (the planform too), masses kg.
+Examples: ``examples/agard445/flutter.yaml``, ``examples/pitch_plunge/flutter.yaml``; every field
+is listed in docs/case-reference.md (``aerotsd schema``).
 """
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 from typing import Literal
 
 import yaml
-from pydantic import Field, field_validator, model_validator
+from pydantic import Field, PrivateAttr, field_validator, model_validator
 
 from .case import (Block, Case, CaseError, Coefficients, Geometry, Grid, SteadyRun, _Model, check_name,
                    read_case_file)
@@ -23,18 +26,19 @@ _MACH_MATCH = 5e-4     # a requested Mach number matches a table row within this
 
 
 class FlutterFlow(_Model):
-    alpha_deg: float = Field(0.0, ge=-10.0, le=10.0, description="angle of attack (small disturbance)")
-    gamma: float = Field(1.4, gt=1.0, lt=2.0)
-    coefficients: Literal["nasa_ames", "classical"] | Coefficients = "nasa_ames"
+    alpha_deg: float = Field(0.0, ge=-10.0, le=10.0, description="angle of attack, deg (small disturbance)")
+    gamma: float = Field(1.4, gt=1.0, lt=2.0, description="ratio of specific heats of the TSD equation")
+    coefficients: Literal["nasa_ames", "classical"] | Coefficients = Field(
+        "nasa_ames", description="TSD coefficients F, G, H: nasa_ames (CAP-TSD), classical, or {F, G, H}")
 
 
 class PlateSpec(_Model):
     """The AGARD 445.6 plate deck (``write_agard445_deck``) whose modes MYSTRAN computes."""
 
-    n_chord: int = Field(30, ge=2, le=998)
-    n_span: int = Field(42, ge=2, le=500)
+    n_chord: int = Field(30, ge=2, le=998, description="plate elements along the chord")
+    n_span: int = Field(42, ge=2, le=500, description="plate elements along the span")
     n_modes: int = Field(6, ge=1, le=50, description="modes computed (EIGRL ND)")
-    material: Literal["orthotropic", "isotropic"] = "orthotropic"
+    material: Literal["orthotropic", "isotropic"] = Field("orthotropic", description="plate material model")
     mass: Literal["measured", "nominal"] = Field(
         "measured", description="measured: density scaled to the measured panel mass 1.8628 kg; nominal: 381.98 kg/m^3")
 
@@ -49,13 +53,15 @@ class StructureSpec(_Model):
     structural_g: float = Field(0.0, ge=0.0, le=1.0, description="structural damping g (zeta = g / 2)")
     modes: list[int] | None = Field(None, description="mode numbers kept, 1-based (default: 4 for agard_plate, "
                                                       "all otherwise)")
-    plate: PlateSpec = PlateSpec()
-    generalized_masses: list[float] | None = None
-    generalized_stiffnesses: list[float] | None = None
-    frequencies_hz: list[float] | None = None
-    bdf: str | None = None
-    length_unit: str = "m"
-    mass_unit: str = "kg"
+    plate: PlateSpec = Field(PlateSpec(), description="source agard_plate: the plate deck")
+    generalized_masses: list[float] | None = Field(None, description="per mode kept, in mass_unit length_unit^2 "
+                                                   "/ length_unit^2 of the file's shapes (.csv: required)")
+    generalized_stiffnesses: list[float] | None = Field(None, description=".csv: per mode, instead of frequencies_hz")
+    frequencies_hz: list[float] | None = Field(None, description="in-vacuo frequencies, Hz, per mode kept (.csv: "
+                                               "or generalized_stiffnesses; other sources: replace theirs)")
+    bdf: str | None = Field(None, description=".f06 source: the deck with the GRID cards (path relative to the case)")
+    length_unit: str = Field("m", description="length unit of the modes file (m, mm, in, ft)")
+    mass_unit: str = Field("kg", description="mass unit of the modes file")
     x0: float | None = Field(None, description="structural x of the root leading edge, m; default: the "
                                                "planform's (geometry lengths are metres in a flutter case)")
 
@@ -88,10 +94,50 @@ class StructureSpec(_Model):
 
 
 class FlutterPointSpec(_Model):
-    mach: float = Field(gt=0.0, lt=2.0)
-    density: float = Field(gt=0.0, description="free-stream density, kg/m^3")
+    """One flutter point. ``search: density``: the speed is varied at this Mach number and density
+    (give density, or altitude_m for the ISA density there); ``search: matched``: the ISA altitude is
+    varied at this Mach number with V = M a(h), rho = rho(h), started from altitude_m."""
+
+    mach: float = Field(gt=0.0, lt=2.0, description="free-stream Mach number")
+    search: Literal["density", "matched"] = Field("density", description="density: speed varied at fixed "
+                                                  "density; matched: ISA altitude varied at fixed Mach number")
+    density: float | None = Field(None, gt=0.0, description="free-stream density, kg/m^3 (search density; "
+                                  "default: the ISA density at altitude_m)")
+    altitude_m: float | None = Field(None, ge=-5000.0, le=86000.0, description="ISA 1976 geometric altitude, m "
+                                     "(search density: of the density; matched: the start of the search)")
     mass_ratio: float | None = Field(None, gt=0.0, description="mu (enters the flutter speed index only)")
-    velocity_guess: float = Field(gt=0.0, description="start of the speed bracket, m/s")
+    velocity_guess: float | None = Field(None, gt=0.0, description="start of the speed bracket, m/s (search "
+                                         "density; default M a(altitude_m))")
+
+    @model_validator(mode="after")
+    def _state(self):
+        if self.search == "matched":
+            if self.altitude_m is None:
+                raise ValueError("altitude_m: required for search: matched (the starting altitude, m)")
+            if self.density is not None:
+                raise ValueError("density: not with search: matched (the density follows from the altitude)")
+        else:
+            if self.density is None and self.altitude_m is None:
+                raise ValueError("density: give density (kg/m^3) or altitude_m (ISA)")
+            if self.density is not None and self.altitude_m is not None:
+                raise ValueError("altitude_m: give density or altitude_m, not both")
+            if self.velocity_guess is None and self.altitude_m is None:
+                raise ValueError("velocity_guess: required with density (m/s)")
+        return self
+
+    def resolved(self) -> "FlutterPointSpec":
+        """Density and velocity_guess filled in from the ISA where they follow from the altitude."""
+        from ..atmosphere import isa
+
+        if self.altitude_m is None:
+            return self
+        at = isa(self.altitude_m)
+        upd = {}
+        if self.search == "density":
+            upd["density"] = at.density_kg_m3
+        if self.velocity_guess is None:
+            upd["velocity_guess"] = self.mach * at.speed_of_sound_m_s
+        return self.model_copy(update=upd)
 
 
 class DLMSpec(_Model):
@@ -99,14 +145,15 @@ class DLMSpec(_Model):
 
     n_span: int = Field(20, ge=1, le=200, description="spanwise strips of boxes")
     n_chord: int = Field(14, ge=1, le=100, description="chordwise boxes per strip")
-    k_max: float = Field(1.2, gt=0.0, description="highest reduced frequency omega b_s / U of the k sweep")
-    k_min: float = Field(0.05, gt=0.0, description="lowest (the highest speed)")
+    k_max: float | None = Field(None, gt=0.0, description="highest reduced frequency omega b_ref / U of the k "
+                                "sweep (default: from the case, see aerotsd.flutter.linear.k_range)")
+    k_min: float | None = Field(None, gt=0.0, description="lowest (the highest speed; default: from the case)")
     n_k: int = Field(40, ge=4, le=2000, description="reduced frequencies of the sweep (geometric)")
     n_gl: int = Field(64, ge=16, le=2000, description="Gauss points of the kernel integral")
 
     @model_validator(mode="after")
     def _range(self):
-        if not self.k_min < self.k_max:
+        if self.k_min is not None and self.k_max is not None and not self.k_min < self.k_max:
             raise ValueError(f"k_min: must be below k_max = {self.k_max}, got {self.k_min}")
         return self
 
@@ -114,53 +161,62 @@ class DLMSpec(_Model):
 class FlutterSpec(_Model):
     """Flutter points and search controls (see :mod:`aerotsd.flutter.search`)."""
 
-    points: Literal["experiment"] | list[FlutterPointSpec] = "experiment"
+    points: Literal["experiment"] | list[FlutterPointSpec] = Field(
+        description="the flutter points, or experiment: the rows of the experiment table (Mach, density, speed)")
+    experiment: str | None = Field(None, description="experiment table (CSV: mach, rho_kg_m3, velocity_m_s and "
+                                   "optional mass_ratio_mu, fsi, freq_ratio, frequency_hz): a path relative to the "
+                                   "case, or data:NAME/FILE.csv shipped in the package; overlaid on the plots")
+    experiment_label: str = Field("experiment", description="legend label of the experiment table")
     mach: list[float] | None = Field(None, description="with points: experiment, the table rows to run")
     velocity_guess_factor: float = Field(1.0, gt=0.1, le=10.0,
                                          description="with points: experiment, guess = factor * measured speed")
     steps_per_period: int = Field(12, ge=4, le=1000, description="time steps per period of the highest mode")
+    max_time_step: float = Field(0.6, gt=0.0, le=20.0, description="largest time step, c_r/U (the step is the "
+                                 "smaller of this and the steps_per_period bound; study in examples/pitch_plunge)")
     steps_per_period_supersonic: int | None = Field(
         None, ge=4, le=1000, description="the same for M >= 1 (default: steps_per_period); the upwinded "
                                          "supersonic time terms are first order and need finer steps")
-    periods: float = Field(3.0, gt=0.5, le=100.0, description="record length, periods of the lowest mode")
-    max_inner: int = Field(12, ge=1, le=100)
-    inner_tol: float = Field(1e-3, gt=0.0, lt=1.0)
-    q_tol: float = Field(1e-6, gt=0.0, lt=1.0)
+    periods: float = Field(3.0, gt=0.5, le=100.0, description="record length, periods of the lowest mode (or of "
+                           "the flutter-frequency estimate if lower)")
+    max_inner: int = Field(12, ge=1, le=100, description="internal (Newton) iterations per time step, at most")
+    inner_tol: float = Field(1e-3, gt=0.0, lt=1.0, description="internal iterations: relative drop of the residual")
+    q_tol: float = Field(1e-6, gt=0.0, lt=1.0, description="internal iterations: relative change of the "
+                         "generalised coordinates")
     pseudo_levels: int | None = Field(None, ge=0, le=50, description="dual-time pseudo steps per cycle of the "
                                                                    "internal iterations (default: the coupling's)")
     s_top: float | None = Field(None, gt=0.0, description="largest pseudo step (default: the coupling's)")
-    time_order: Literal[1, 2] = 2
-    integrator: Literal["state_transition", "state_transition_zoh", "rk5"] = "state_transition"
+    time_order: Literal[1, 2] = Field(2, description="flow time discretisation: 1 BDF1, 2 BDF2")
+    integrator: Literal["state_transition", "state_transition_zoh", "rk5"] = Field(
+        "state_transition", description="structural integrator (seed eq. 6)")
     perturbation: float = Field(1e-4, gt=0.0, le=0.05, description="peak deflection of the excited mode, root chords")
-    excite_mode: int = Field(1, ge=1)
-    skip_fraction: float = Field(0.1, ge=0.0, lt=0.9)
+    excite_mode: int = Field(1, ge=1, description="mode given the initial velocity, 1-based")
+    skip_fraction: float = Field(0.1, ge=0.0, lt=0.9, description="start of the record left out of the "
+                                 "identification (start-up transient)")
     growth: float = Field(1.1, gt=1.0, le=3.0, description="bracket expansion factor per step")
-    max_bracket: int = Field(8, ge=1, le=50)
-    damping_tol: float = Field(1e-3, gt=0.0, lt=0.5)
-    speed_rtol: float = Field(5e-3, gt=0.0, lt=0.5)
-    max_samples: int = Field(14, ge=2, le=100)
-    b_s: float = Field(0.27935, gt=0.0, description="reference semichord of the flutter speed index, m")
-    omega_alpha: float = Field(239.3, gt=0.0, description="reference torsion frequency, rad/s")
-    dlm: DLMSpec = DLMSpec()
+    max_bracket: int = Field(8, ge=1, le=50, description="bracket expansion steps, at most")
+    damping_tol: float = Field(1e-3, gt=0.0, lt=0.5, description="refinement stops at |damping ratio| below this")
+    speed_rtol: float = Field(5e-3, gt=0.0, lt=0.5, description="... or at a bracket narrower than this, relative")
+    max_samples: int = Field(14, ge=2, le=100, description="responses per point, at most")
+    b_s: float | None = Field(None, gt=0.0, description="reference semichord of the flutter speed index, m "
+                              "(no index without it)")
+    omega_alpha: float | None = Field(None, gt=0.0, description="reference torsion frequency of the flutter speed "
+                                      "index and frequency ratio, rad/s (none without it)")
+    b_ref: float | None = Field(None, gt=0.0, description="reference semichord of the reduced frequency "
+                                "k = omega b_ref / V, m (default: b_s, else half the root chord)")
+    dlm: DLMSpec = Field(DLMSpec(), description="the doublet-lattice cross-check (--aero dlm)")
 
-    @field_validator("mach")
-    @classmethod
-    def _mach_rows(cls, v, info):
-        if v is None:
-            return v
-        if info.data.get("points", "experiment") != "experiment":
-            raise ValueError("only with points: experiment (list the points instead)")
-        from ..flutter.search import load_experiment
-
-        table = [r["mach"] for r in load_experiment()]
-        for m in v:
-            if not any(abs(m - t) <= _MACH_MATCH for t in table):
-                raise ValueError(f"{m} is not a Mach number of the experiment table {table}")
-        return v
+    @model_validator(mode="after")
+    def _experiment_rows(self):
+        if self.points == "experiment" and self.experiment is None:
+            raise ValueError("experiment: points: experiment needs an experiment table (flutter.experiment)")
+        if self.mach is not None and self.points != "experiment":
+            raise ValueError("mach: only with points: experiment (list the points instead)")
+        return self
 
 
 class Output(_Model):
-    plots: bool = True
+    plots: bool = Field(True, description="write the PNG plots")
+    title: str | None = Field(None, description="title of the boundary plot (default: the case name)")
 
 
 class FlutterCase(_Model):
@@ -171,33 +227,67 @@ class FlutterCase(_Model):
     flow: FlutterFlow = FlutterFlow()
     steady: SteadyRun = SteadyRun()
     structure: StructureSpec = StructureSpec()
-    flutter: FlutterSpec = FlutterSpec()
+    flutter: FlutterSpec
     output: Output = Output()
+    _base_dir: Path | None = PrivateAttr(None)
 
     @field_validator("name")
     @classmethod
     def _name(cls, v):
         return check_name(v)
 
+    def experiment_rows(self) -> list[dict]:
+        """Rows of the case's experiment table (none without one); CaseError naming flutter.experiment."""
+        e = self.flutter.experiment
+        if e is None:
+            return []
+        from ..flutter.search import load_experiment
+
+        path = e if e.startswith("data:") else (Path(self._base_dir or ".") / e)
+        try:
+            rows = load_experiment(path)
+        except (OSError, ValueError, IndexError) as exc:
+            raise CaseError(f"flutter.experiment: cannot read the table {e!r}: {exc}") from None
+        if rows and "mach" not in rows[0]:
+            raise CaseError(f"flutter.experiment: the table {e!r} has no mach column")
+        return rows
+
     def resolved_points(self, mach: list[float] | None = None) -> list[FlutterPointSpec]:
-        """Flutter points in order; ``mach`` restricts them (each must match one, else CaseError)."""
+        """Flutter points in order, density and speed guess resolved (ISA); ``mach`` restricts them
+        (each must match one, else CaseError)."""
         f = self.flutter
         if f.points == "experiment":
-            from ..flutter.search import load_experiment
-
-            rows = load_experiment()
+            rows = self.experiment_rows()
             if f.mach is not None:
+                table = [r["mach"] for r in rows]
+                for m in f.mach:
+                    if not any(abs(m - t) <= _MACH_MATCH for t in table):
+                        raise CaseError(f"flutter.mach: {m} is not a Mach number of the experiment table {table}")
                 rows = [r for r in rows if any(abs(r["mach"] - m) <= _MACH_MATCH for m in f.mach)]
-            pts = [FlutterPointSpec(mach=r["mach"], density=r["rho_kg_m3"], mass_ratio=r["mass_ratio_mu"],
+            missing = [c for c in ("rho_kg_m3", "velocity_m_s") if rows and c not in rows[0]]
+            if missing:
+                raise CaseError(f"flutter.experiment: points: experiment needs the columns {missing} in the table")
+            pts = [FlutterPointSpec(mach=r["mach"], density=r["rho_kg_m3"], mass_ratio=r.get("mass_ratio_mu"),
                                     velocity_guess=f.velocity_guess_factor * r["velocity_m_s"]) for r in rows]
         else:
-            pts = list(f.points)
+            pts = [p.resolved() for p in f.points]
         if mach:
             for m in mach:
                 if not any(abs(p.mach - m) <= _MACH_MATCH for p in pts):
                     raise CaseError(f"--mach: {m} is not a flutter point of the case (Mach {[p.mach for p in pts]})")
             pts = [p for p in pts if any(abs(p.mach - m) <= _MACH_MATCH for m in mach)]
         return pts
+
+    def reference_semichord(self) -> float:
+        """b_ref of the reduced frequency (m): flutter.b_ref, else flutter.b_s, else half the root chord."""
+        f = self.flutter
+        if f.b_ref is not None:
+            return f.b_ref
+        if f.b_s is not None:
+            return f.b_s
+        from ..run import build_planform
+
+        return 0.5 * float(build_planform(self.geometry.planform).chord[0])
 
     def steady_case(self, mach: float) -> Case:
         """The :class:`~aerotsd.io.case.Case` of the steady solve at ``mach``."""
@@ -213,12 +303,22 @@ def load_flutter_case(path: str | Path) -> tuple[FlutterCase, Path]:
     A modes file named in ``structure.source`` (or ``structure.bdf``) must exist, relative to
     the case folder.
     """
-    case, folder = read_case_file(path, FlutterCase, "flutter case", "name, geometry, structure, flutter, ...")
+    try:
+        case, folder = read_case_file(path, FlutterCase, "flutter case", "name, geometry, structure, flutter, ...")
+    except CaseError as exc:
+        # a model validator's "section: Value error, field: ..." becomes "section.field: ..."
+        raise CaseError(re.sub(r"^(\s+)([\w.]+): Value error, (\w+): ", r"\1\2.\3: ", str(exc),
+                               flags=re.MULTILINE)) from None
+    case._base_dir = folder
     p = Path(path)
     s = case.structure
     for key, val in (("source", s.source if s.source not in ("cupydo", "agard_plate") else None), ("bdf", s.bdf)):
         if val is not None and not (p.parent / val).is_file():
             raise CaseError(f"{p}: invalid flutter case:\n  structure.{key}: file not found: {p.parent / val}")
+    try:
+        case.resolved_points()
+    except CaseError as exc:
+        raise CaseError(f"{p}: invalid flutter case:\n  {exc}") from None
     return case, p.parent
 
 

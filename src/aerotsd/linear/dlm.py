@@ -36,13 +36,15 @@ class BoxLattice:
     dx: np.ndarray     # [n] box chord at mid-span
     area: np.ndarray   # [n]
     planform: object = None   # the Planform the boxes were made on (node checks, root chord)
-    n_gl: int = 64     # Gauss-Legendre points of the kernel integral I1 (AIC to 1e-4, lift to 6e-4)
+    n_gl: int = 0      # I1: 0 = the exponential fit (reference.py); else Gauss-Legendre points (64: AIC to 1e-4)
 
     @classmethod
-    def from_planform(cls, planform, n_span: int = 20, n_chord: int = 14, n_gl: int = 64) -> "BoxLattice":
-        for name, v, lo in (("n_span", n_span, 1), ("n_chord", n_chord, 1), ("n_gl", n_gl, 16)):
+    def from_planform(cls, planform, n_span: int = 20, n_chord: int = 14, n_gl: int = 0) -> "BoxLattice":
+        for name, v, lo in (("n_span", n_span, 1), ("n_chord", n_chord, 1), ("n_gl", n_gl, 0)):
             if int(v) != v or v < lo:
                 raise ValueError(f"{name}: must be an integer >= {lo}, got {v}")
+        if 0 < n_gl < 16:
+            raise ValueError(f"n_gl: must be 0 (exponential fit) or >= 16 Gauss points, got {n_gl}")
         y = np.linspace(0.0, planform.semispan, n_span + 1)
         ya, yb = y[:-1], y[1:]
         ym = 0.5 * (ya + yb)
@@ -72,9 +74,9 @@ class BoxLattice:
             raise ValueError(f"mach: the subsonic doublet lattice needs 0 <= M < 1, got {mach}")
         if not (np.isfinite(om) and om >= 0.0):
             raise ValueError(f"omega/U: must be >= 0, got {om}")
-        x, w = np.polynomial.legendre.leggauss(self.n_gl)
+        x, w = np.polynomial.legendre.leggauss(self.n_gl) if self.n_gl else (np.zeros(0), np.zeros(0))
         D = np.empty((self.n, self.n), dtype=np.complex128)
-        K.aic(self.P, self.A, self.B, self.dx, float(mach), float(om), x, w, D)
+        K.aic(self.P, self.A, self.B, self.dx, float(mach), float(om), x, w, K.LASCHKA_A, K.LASCHKA_C, D)
         return D
 
     def pressures(self, mach: float, om: float, w: np.ndarray) -> np.ndarray:

@@ -6,9 +6,15 @@ from __future__ import annotations
 import math
 
 import numba as nb
+import numpy as np
 from numba import prange
 
 _JIT = dict(parallel=True, cache=True, fastmath=False, error_model="numpy")
+
+#: Laschka's 11-term fit 1 - u / sqrt(1 + u^2) ~ sum a_n e^{-n c u}, c = 0.372 (see reference.py)
+LASCHKA_A = np.array([0.24186198, -2.7918027, 24.991079, -111.59196, 271.43549, -305.75288, -41.18363,
+                      545.98537, -644.78155, 328.72755, -64.279511])
+LASCHKA_C = 0.372
 
 
 @nb.njit(cache=True, inline="always")
@@ -35,8 +41,22 @@ def _trailing(px, py, ax, ay, sign):
 
 
 @nb.njit(cache=True, inline="always")
-def _increment(x0, y0, mach, om, gl_x, gl_w):
-    """K1 e^{-i om x0} - K1(om = 0) of the planar kernel."""
+def _i1_series(u1, k1, la, lc):
+    """I1(u1 >= 0, k1) by the exponential fit: e^{-i k1 u1} [F(u1) - i k1 sum a_n e^{-n c u1} / (n c + i k1)]."""
+    e = math.exp(-lc * u1)
+    en = 1.0
+    s = 0.0j
+    for n in range(la.size):
+        en *= e
+        s += la[n] * en / complex((n + 1) * lc, k1)
+    f = 1.0 - u1 / math.sqrt(1.0 + u1 * u1)
+    return complex(math.cos(k1 * u1), -math.sin(k1 * u1)) * (f - 1j * k1 * s)
+
+
+@nb.njit(cache=True, inline="always")
+def _increment(x0, y0, mach, om, gl_x, gl_w, la, lc):
+    """K1 e^{-i om x0} - K1(om = 0) of the planar kernel; I1 by Gauss-Legendre (gl_x.size > 0) or
+    by the exponential fit a_n, c (gl_x empty)."""
     b2 = 1.0 - mach * mach
     r1 = abs(y0)
     if r1 < 1e-12:
@@ -46,15 +66,22 @@ def _increment(x0, y0, mach, om, gl_x, gl_w):
     R = math.sqrt(x0 * x0 + b2 * r1 * r1)
     u1 = (mach * R - x0) / (b2 * r1)
     k1 = om * r1
-    th1 = math.atan(u1)
-    half = 0.5 * (0.5 * math.pi - th1)
-    mid = 0.5 * (0.5 * math.pi + th1)
-    s = 0.0j
-    for q in range(gl_x.size):
-        th = half * gl_x[q] + mid
-        ph = -k1 * math.tan(th)
-        s += gl_w[q] * math.cos(th) * complex(math.cos(ph), math.sin(ph))
-    i1 = half * s
+    if gl_x.size == 0:
+        if u1 >= 0.0:
+            i1 = _i1_series(u1, k1, la, lc)
+        else:                      # I1(u1) = 2 Re I1(0) - Re I1(-u1) + i Im I1(-u1)
+            a = _i1_series(-u1, k1, la, lc)
+            i1 = complex(2.0 * _i1_series(0.0, k1, la, lc).real - a.real, a.imag)
+    else:
+        th1 = math.atan(u1)
+        half = 0.5 * (0.5 * math.pi - th1)
+        mid = 0.5 * (0.5 * math.pi + th1)
+        s = 0.0j
+        for q in range(gl_x.size):
+            th = half * gl_x[q] + mid
+            ph = -k1 * math.tan(th)
+            s += gl_w[q] * math.cos(th) * complex(math.cos(ph), math.sin(ph))
+        i1 = half * s
     ph = -k1 * u1
     k = -i1 - (mach * r1 / R) * complex(math.cos(ph), math.sin(ph)) / math.sqrt(1.0 + u1 * u1)
     k0 = -(1.0 + x0 / R)
@@ -62,8 +89,9 @@ def _increment(x0, y0, mach, om, gl_x, gl_w):
 
 
 @nb.njit(**_JIT)
-def aic(P, A, B, dx, mach, om, gl_x, gl_w, D):
-    """D[n, n] (out, complex) of boxes: collocation P[n, 2], doublet lines A -> B [n, 2], chords dx[n]."""
+def aic(P, A, B, dx, mach, om, gl_x, gl_w, la, lc, D):
+    """D[n, n] (out, complex) of boxes: collocation P[n, 2], doublet lines A -> B [n, 2], chords dx[n];
+    I1 by Gauss-Legendre nodes/weights gl_x, gl_w [n_gl], or (n_gl = 0) by the fit la [n_terms], lc."""
     n = dx.size
     beta = math.sqrt(1.0 - mach * mach)
     for i in prange(n):
@@ -86,9 +114,9 @@ def aic(P, A, B, dx, mach, om, gl_x, gl_w, D):
                 tl = (bx - ax) / (by - ay)
                 xb = px - 0.5 * (ax + bx)
                 yb = py - 0.5 * (ay + by)
-                pm = _increment(xb + e * tl, yb + e, mach, om, gl_x, gl_w)
-                p0 = _increment(xb, yb, mach, om, gl_x, gl_w)
-                pp = _increment(xb - e * tl, yb - e, mach, om, gl_x, gl_w)
+                pm = _increment(xb + e * tl, yb + e, mach, om, gl_x, gl_w, la, lc)
+                p0 = _increment(xb, yb, mach, om, gl_x, gl_w, la, lc)
+                pp = _increment(xb - e * tl, yb - e, mach, om, gl_x, gl_w, la, lc)
                 qa = (pm - 2.0 * p0 + pp) / (2.0 * e * e)
                 qb = (pp - pm) / (2.0 * e)
                 fp = ((yb * yb * qa + yb * qb + p0) * 2.0 * e / (yb * yb - e * e)
