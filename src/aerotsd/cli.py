@@ -1,4 +1,4 @@
-"""Command line: thin sub-commands over the library (`aerotsd run|bench|modes`)."""
+"""Command line: thin sub-commands over the library (`aerotsd run|bench|modes|flutter|schema`)."""
 
 from __future__ import annotations
 
@@ -87,6 +87,18 @@ def _flutter(args) -> int:
     return 0
 
 
+def _schema(args) -> int:
+    from .io.schema_doc import case_reference
+
+    text = case_reference()
+    if args.output:
+        Path(args.output).write_text(text)
+        print(f"wrote {args.output}")
+    else:
+        print(text, end="")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="aerotsd", description="Transonic small-disturbance aeroelastic analysis")
     sub = p.add_subparsers(dest="command", required=True)
@@ -120,6 +132,9 @@ def build_parser() -> argparse.ArgumentParser:
                          "(subsonic points, settings flutter.dlm), a cross-check in seconds")
     fl.add_argument("-q", "--quiet", action="store_true")
     fl.set_defaults(func=_flutter)
+    sc = sub.add_parser("schema", help="print the case-file reference (every field of run and flutter cases)")
+    sc.add_argument("-o", "--output", help="write it to this file (docs/case-reference.md)")
+    sc.set_defaults(func=_schema)
     return p
 
 

@@ -23,6 +23,7 @@ import dataclasses
 import csv
 import math
 import os
+import sys
 import tempfile
 import time as _time
 from concurrent.futures import ProcessPoolExecutor
@@ -337,9 +338,8 @@ def run_flutter_case(case, base_dir, outdir, *, mach: list[float] | None = None,
     """
     points = case.resolved_points(mach)
     model = load_structure(case.structure, base_dir)
-    if verbose:
-        for msg in check_time_steps(case, model, points):
-            print(f"warning: {msg}", flush=True)
+    for msg in check_time_steps(case, model, points):      # also when quiet: before any work
+        print(f"warning: {msg}", file=sys.stderr, flush=True)
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
     workers = max(1, min(int(workers), len(points)))

@@ -2,10 +2,14 @@
 (:mod:`aerotsd.linear`) instead of coupled TSD responses (``aerotsd flutter CASE --aero dlm``).
 
 Same case file, planform, structure (modes, damping, ``structure.x0``), points and reference
-quantities as the TSD run; the lattice and the k sweep come from ``flutter.dlm``. Outputs in
-OUTDIR: ``flutter_boundary.csv`` (the columns of the TSD run; the message column names the method),
-``flutter_boundary.png``, ``vg_M0.678.png`` per Mach and ``flutter_dlm.h5`` (per Mach the k sweep:
-k, speed, frequency_hz, g [n_k, n_modes]). Points at M >= 1 are written as failed (subsonic method).
+quantities as the TSD run; the lattice and the k sweep come from ``flutter.dlm``. The sweep's
+reduced frequencies k = omega b_ref / U, where not set in the case, follow from it
+(:func:`k_range`). A matched point (``search: matched``) iterates the ISA altitude until the
+k-method flutter speed at the density there equals M a(h) (the aerodynamic matrices of each k are
+computed once per Mach number and reused). Outputs in OUTDIR: ``flutter_boundary.csv`` (the
+columns of the TSD run; the message column names the method), ``flutter_boundary.png``,
+``vg_M0.678.png`` per Mach and ``flutter_dlm.h5`` (per Mach the k sweep: k, speed, frequency_hz,
+g [n_k, n_modes]). Points at M >= 1 are written as failed (subsonic method).
 """
 
 from __future__ import annotations
@@ -17,9 +21,13 @@ from pathlib import Path
 
 import numpy as np
 
-from .search import FlutterPoint, flutter_speed_index, frequency_ratio, load_experiment
+from .search import FlutterPoint, point_quantities
 
-__all__ = ["run_dlm_case", "dlm_point"]
+__all__ = ["run_dlm_case", "dlm_point", "k_range"]
+
+#: the sweep covers speeds from SPEED_SPAN^-1 to SPEED_SPAN times the point's starting speed, over
+#: the frequencies of all modes kept
+SPEED_SPAN = 4.0
 
 
 def _planform(case):
@@ -32,9 +40,33 @@ def _planform(case):
     return pf
 
 
-def dlm_point(case, point, model, lattice, boxes) -> tuple[FlutterPoint, dict]:
-    """k-method flutter of one point; never raises (a failure gives status "failed")."""
+def k_range(case, point, model) -> tuple[float, float]:
+    """(k_min, k_max) of the sweep: flutter.dlm's where given, else k = omega b_ref / U over
+    omega in [omega_min, omega_max] of the modes and U in [V0 / 4, 4 V0], V0 the point's starting
+    speed (velocity_guess, or M a(h) at the starting altitude)."""
+    d = case.flutter.dlm
+    b = case.reference_semichord()
+    w = 2.0 * math.pi * np.asarray(model.frequencies_hz, float)
+    v0 = float(point.velocity_guess)
+    k_max = d.k_max if d.k_max is not None else float(w.max()) * b / (v0 / SPEED_SPAN)
+    k_min = d.k_min if d.k_min is not None else float(w.min()) * b / (v0 * SPEED_SPAN)
+    if not k_min < k_max:
+        k_min = k_max / (SPEED_SPAN * SPEED_SPAN)
+    return k_min, k_max
+
+
+def _sweep(lattice, boxes, model, mach, density, b, k_lo, k_hi, n_k, cache):
+    """k method over the sweep; if no branch crosses and the range was derived, extend it down
+    (higher speeds) twice by SPEED_SPAN^2."""
     from ..linear import k_method
+
+    return k_method(lattice, boxes, model, mach, density, b, k_values=np.geomspace(k_hi, k_lo, n_k), cache=cache)
+
+
+def dlm_point(case, point, model, lattice, boxes) -> tuple[FlutterPoint, dict]:
+    """k-method flutter of one point (density search or matched); never raises (a failure gives
+    status "failed")."""
+    from ..atmosphere import isa
 
     f, d = case.flutter, case.flutter.dlm
     t0 = _time.perf_counter()
@@ -42,23 +74,78 @@ def dlm_point(case, point, model, lattice, boxes) -> tuple[FlutterPoint, dict]:
     method = f"doublet lattice, k method ({d.n_span} x {d.n_chord} boxes)"
     if point.mach >= 1.0:
         return FlutterPoint.failed(point, f"{method}: subsonic only (M < 1)", structural_g=g), {}
+    b = case.reference_semichord()
+    k_lo, k_hi = k_range(case, point, model)
+    derived = d.k_min is None
+    cache: dict = {}
+
+    def solve(density):
+        lo = k_lo
+        for _ in range(3 if derived else 1):
+            res = _sweep(lattice, boxes, model, point.mach, density, b, lo, k_hi, d.n_k, cache)
+            if math.isfinite(res.speed):
+                break
+            lo /= SPEED_SPAN * SPEED_SPAN      # derived range: look at higher speeds
+        return res, lo
+
     try:
-        res = k_method(lattice, boxes, model, point.mach, point.density, f.b_s,
-                       k_values=np.geomspace(d.k_max, d.k_min, d.n_k))
+        if point.search == "matched":
+            res, h, lo = _matched(point, solve)
+        else:
+            h = point.altitude_m
+            res, lo = solve(point.density)
     except Exception as exc:   # noqa: BLE001 -- one failed point must not stop the others
         return FlutterPoint.failed(point, f"{method}: {type(exc).__name__}: {exc}", structural_g=g), {}
     if not math.isfinite(res.speed):
-        fp = FlutterPoint.failed(point, f"{method}: no branch crosses g = 0 for k in [{d.k_min}, {d.k_max}]",
+        fp = FlutterPoint.failed(point, f"{method}: no branch crosses g = 0 for k in [{lo:.4g}, {k_hi:.4g}]",
                                  structural_g=g)
     else:
-        fsi = (float(flutter_speed_index(res.speed, point.mass_ratio, f.b_s, f.omega_alpha))
-               if point.mass_ratio else math.nan)
-        fp = FlutterPoint(mach=point.mach, density=point.density, mass_ratio=point.mass_ratio,
-                          flutter_speed_m_s=res.speed, flutter_frequency_hz=res.frequency_hz, fsi=fsi,
-                          freq_ratio=float(frequency_ratio(res.frequency_hz, f.omega_alpha)), message=method,
-                          structural_g=g)
+        if point.search == "matched":
+            at = isa(h)
+            V, rho = point.mach * at.speed_of_sound_m_s, at.density_kg_m3
+        else:
+            V, rho = res.speed, point.density
+        qty = point_quantities(V, rho, res.frequency_hz, b, mach=point.mach, mass_ratio=point.mass_ratio,
+                               b_s=f.b_s, omega_alpha=f.omega_alpha, altitude_m=h)
+        fp = FlutterPoint(mach=point.mach, density=rho, mass_ratio=point.mass_ratio, flutter_speed_m_s=V,
+                          flutter_frequency_hz=res.frequency_hz, message=method, structural_g=g,
+                          critical_mode=res.branch + 1, search=point.search, **qty)
     fp.wall_time_s = _time.perf_counter() - t0
     return fp, res.table
+
+
+def _matched(point, solve, xtol: float = 1e-3):
+    """Altitude h (m) where the k-method speed at rho(h) equals M a(h): the root of
+    V_f(rho(h)) - M a(h), which rises with h (lower density, higher flutter speed; a(h) falls or
+    is constant). Bracketed from the starting altitude in 2 km steps, then Brent to ``xtol`` m."""
+    from scipy.optimize import brentq
+
+    from ..atmosphere import Z_MAX, isa
+
+    last = {}
+
+    def r(h):
+        at = isa(h)
+        res, lo = solve(at.density_kg_m3)
+        last[h] = (res, lo)
+        if not math.isfinite(res.speed):
+            raise ValueError(f"no flutter speed at altitude {h:.0f} m (density {at.density_kg_m3:.4g} kg/m^3)")
+        return res.speed - point.mach * at.speed_of_sound_m_s
+
+    a = float(point.altitude_m)
+    fa = r(a)
+    step = 2000.0 if fa < 0.0 else -2000.0       # flutters at a: go up (less dense) until it does not
+    for _ in range(60):
+        b = min(max(a + step, -5000.0), Z_MAX)
+        fb = r(b)
+        if (fb < 0.0) != (fa < 0.0):
+            break
+        if b in (-5000.0, Z_MAX):
+            raise ValueError(f"no matched point between the altitudes {point.altitude_m:.0f} and {b:.0f} m")
+        a, fa = b, fb
+    h = brentq(r, min(a, b), max(a, b), xtol=xtol, rtol=1e-12)
+    res, lo = last[h] if h in last else (solve(isa(h).density_kg_m3))
+    return res, h, lo
 
 
 def run_dlm_case(case, base_dir, outdir, mach=None, verbose: bool = True) -> list[FlutterPoint]:
@@ -66,7 +153,7 @@ def run_dlm_case(case, base_dir, outdir, mach=None, verbose: bool = True) -> lis
     import h5py
 
     from ..linear import BoxLattice, modal_boxes
-    from .boundary import load_structure, write_boundary_csv
+    from .boundary import load_structure, point_summary, write_boundary_csv
 
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
@@ -77,20 +164,21 @@ def run_dlm_case(case, base_dir, outdir, mach=None, verbose: bool = True) -> lis
     boxes = modal_boxes(model, lattice)
     if verbose:
         print(f"flutter case '{case.name}' (doublet lattice): {len(points)} point(s), {model.n_modes} modes, "
-              f"{lattice.n} boxes, {d.n_k} reduced frequencies {d.k_max}..{d.k_min}", flush=True)
+              f"{lattice.n} boxes, {d.n_k} reduced frequencies", flush=True)
     results, tables = [], {}
     for p in points:
         fp, table = dlm_point(case, p, model, lattice, boxes)
         results.append(fp)
         tables[p.mach] = table
         if verbose:
-            tail = (f"flutter at {fp.flutter_speed_m_s:.2f} m/s, {fp.flutter_frequency_hz:.2f} Hz, FSI {fp.fsi:.4f}, "
-                    f"freq. ratio {fp.freq_ratio:.4f}" if fp.status == "ok" else f"FAILED: {fp.message}")
-            print(f"M {p.mach:.3f}: {tail} ({fp.wall_time_s:.0f} s)", flush=True)
-    write_boundary_csv(results, outdir / "flutter_boundary.csv")
+            tail = point_summary(fp) if fp.status == "ok" else f"FAILED: {fp.message}"
+            print(f"M {p.mach:.3f}: {tail} ({fp.wall_time_s:.1f} s)", flush=True)
+    experiment = case.experiment_rows()
+    write_boundary_csv(results, outdir / "flutter_boundary.csv", experiment)
     with h5py.File(outdir / "flutter_dlm.h5", "w") as h:
         h.attrs["method"] = f"doublet lattice, k method ({d.n_span} x {d.n_chord} boxes)"
-        h.attrs["units"] = "speed m/s, frequency Hz, k = omega b_s / U, g required structural damping"
+        h.attrs["units"] = "speed m/s, frequency Hz, k = omega b_ref / U, g required structural damping"
+        h.attrs["b_ref_m"] = case.reference_semichord()
         for m, t in tables.items():
             g = h.create_group(f"M{m:.3f}")
             for key, v in t.items():
@@ -102,6 +190,7 @@ def run_dlm_case(case, base_dir, outdir, mach=None, verbose: bool = True) -> lis
             t = tables.get(fp.mach)
             if t:
                 plot_vg(t, outdir / f"vg_M{fp.mach:.3f}.png", fp.mach, fp.flutter_speed_m_s)
-        plot_boundary(results, outdir / "flutter_boundary.png", experiment=load_experiment(),
-                      label="aerotsd (doublet lattice)")
+        plot_boundary(results, outdir / "flutter_boundary.png", experiment=experiment,
+                      label="aerotsd (doublet lattice)", experiment_label=case.flutter.experiment_label,
+                      title=case.output.title or case.name)
     return results

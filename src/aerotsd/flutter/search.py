@@ -502,7 +502,7 @@ def _log_decrement_check(q: np.ndarray, dt_s: float, modes, k: int, skip_fractio
     c = int(np.argmax(np.max(np.abs(part), axis=0)))
     others = y[:, c] - basis @ coef[:, c] + part[:, c]      # residual + the critical mode's part
     try:
-        return float(logarithmic_decrement(others, dt_s).modes[0].damping_ratio)
+        return float(logarithmic_decrement(others, dt_s, remove_mean=False).modes[0].damping_ratio)
     except IdentificationError:
         return None
 

@@ -149,10 +149,13 @@ class DLMSpec(_Model):
                                 "sweep (default: from the case, see aerotsd.flutter.linear.k_range)")
     k_min: float | None = Field(None, gt=0.0, description="lowest (the highest speed; default: from the case)")
     n_k: int = Field(40, ge=4, le=2000, description="reduced frequencies of the sweep (geometric)")
-    n_gl: int = Field(64, ge=16, le=2000, description="Gauss points of the kernel integral")
+    n_gl: int = Field(0, ge=0, le=2000, description="kernel integral I1: 0 = Laschka's exponential fit (the "
+                      "production DLM), else Gauss-Legendre points (>= 16; 64: influence matrix to 1e-4)")
 
     @model_validator(mode="after")
     def _range(self):
+        if 0 < self.n_gl < 16:
+            raise ValueError(f"n_gl: must be 0 (exponential fit) or >= 16 Gauss points, got {self.n_gl}")
         if self.k_min is not None and self.k_max is not None and not self.k_min < self.k_max:
             raise ValueError(f"k_min: must be below k_max = {self.k_max}, got {self.k_min}")
         return self

@@ -135,16 +135,25 @@ class KMethodResult:
 
 
 def k_method(lattice: BoxLattice, boxes: ModalBoxes, model, mach: float, density: float, b_ref: float,
-             k_values=None, rtol: float = 1e-4) -> KMethodResult:
-    """Linear flutter of ``model`` (SI, structural damping from its damping ratios as g = 2 zeta)."""
+             k_values=None, rtol: float = 1e-4, cache: dict | None = None) -> KMethodResult:
+    """Linear flutter of ``model`` (SI, structural damping from its damping ratios as g = 2 zeta).
+
+    ``cache`` (optional dict, per lattice and Mach number): the aerodynamic matrices A(k) already
+    computed, reused (they do not depend on the density). The crossing of g = 0 between two k of
+    the sweep is refined by regula falsi (Illinois) on g(ln k) along the branch, to |g| < 1e-8 or
+    a bracket narrower than ``rtol`` relative.
+    """
     m = model.to_si()
     Mg = np.diag(m.generalized_masses)
     Kg = np.diag(m.generalized_stiffnesses * (1.0 + 2j * m.damping_ratios))
     ks = np.geomspace(1.2, 0.05, 60) if k_values is None else np.sort(np.asarray(k_values, float))[::-1]
+    cache = {} if cache is None else cache
 
     def eig(k):
-        A = aero_matrix(lattice, boxes, mach, k, b_ref)
-        return np.linalg.eigvals(np.linalg.solve(Kg, Mg + 0.5 * density * (b_ref / k) ** 2 * A))
+        k = float(k)
+        if k not in cache:
+            cache[k] = aero_matrix(lattice, boxes, mach, k, b_ref)
+        return np.linalg.eigvals(np.linalg.solve(Kg, Mg + 0.5 * density * (b_ref / k) ** 2 * cache[k]))
 
     def follow(lam, prev):
         out, used = np.empty_like(prev), set()
@@ -177,15 +186,33 @@ def k_method(lattice: BoxLattice, boxes: ModalBoxes, model, mach: float, density
     if best is None:
         return KMethodResult(np.nan, np.nan, -1, np.nan, table)
     _, r, i = best
-    ka, kb, la = ks[i], ks[i + 1], L[i, r]
-    while kb / ka < 1.0 - rtol:
-        km = np.sqrt(ka * kb)
-        lam = eig(km)
-        lt = lam[np.argmin(np.abs(lam - la))]
-        if lt.imag / lt.real < 0.0:
-            ka, la = km, lt
+    # regula falsi (Illinois) in x = ln k on the branch: ga < 0 at ka, gb >= 0 at kb
+    xa, xb, la, lb = np.log(ks[i]), np.log(ks[i + 1]), L[i, r], L[i + 1, r]
+    ga, gb = g[i, r], g[i + 1, r]
+    x_best, l_best = (xa, la) if abs(ga) <= abs(gb) else (xb, lb)
+    side = 0
+    for _ in range(60):
+        if abs(xb - xa) < rtol:
+            break
+        xm = (xa * gb - xb * ga) / (gb - ga)
+        lam = eig(np.exp(xm))
+        ref = la + (lb - la) * (xm - xa) / (xb - xa)            # the branch, interpolated
+        lt = lam[np.argmin(np.abs(lam - ref))]
+        gm = lt.imag / lt.real
+        x_best, l_best = xm, lt
+        if abs(gm) < 1e-8:
+            break
+        if gm < 0.0:
+            xa, la, ga = xm, lt, gm
+            if side == -1:
+                gb *= 0.5
+            side = -1
         else:
-            kb = km
-    omf = 1.0 / np.sqrt(la.real)
-    return KMethodResult(speed=float(omf * b_ref / ka), frequency_hz=float(omf / (2 * np.pi)), branch=r,
-                         k=float(ka), table=table)
+            xb, lb, gb = xm, lt, gm
+            if side == 1:
+                ga *= 0.5
+            side = 1
+    kf = float(np.exp(x_best))
+    omf = 1.0 / np.sqrt(l_best.real)
+    return KMethodResult(speed=float(omf * b_ref / kf), frequency_hz=float(omf / (2 * np.pi)), branch=r,
+                         k=kf, table=table)
