@@ -164,3 +164,27 @@ def test_matched_point_is_consistent_with_the_isa(pp_dlm):
     lo, hi = k_range(case, case.resolved_points()[1], model)
     res = k_method(lat, modal_boxes(model, lat), model, 0.6, at.density_kg_m3, 0.5, k_values=np.geomspace(hi, lo, 40))
     assert res.speed == pytest.approx(p.flutter_speed_m_s, rel=1e-6)
+
+
+def test_agard_example_steps_are_those_of_before():
+    """The step bound max_time_step = 0.6 c_r/U does not bind the AGARD example (12 steps per
+    91.54 Hz period) up to 368 m/s, above every speed of its subsonic and transonic searches, and
+    a flutter-frequency estimate above the lowest mode leaves the record as it was: dt, dt_s and
+    the number of steps are the former ``1 / (12 f_max)`` and ``ceil(3 * 12 f_max / f_min)`` exactly."""
+    from types import SimpleNamespace
+
+    from aerotsd.flutter.boundary import load_structure, response_settings
+    from aerotsd.flutter.search import FlutterProblem
+    from aerotsd.io.flutter_case import load_flutter_case
+
+    case, base = load_flutter_case(ROOT / "examples" / "agard445" / "flutter.yaml")
+    model = load_structure(case.structure, base)
+    prob = SimpleNamespace(model=model, settings=response_settings(case.flutter, 0.96), c_ref=0.5587)
+    f = model.frequencies_hz
+    for v, f_est in [(172.46, None), (309.01, 14.0), (340.0, 20.0), (368.0, 9.7)]:
+        dt, dt_s, n = FlutterProblem.time_step(prob, v, f_est)
+        assert dt_s == 1.0 / (12 * f.max())
+        assert dt == pytest.approx(dt_s * v / 0.5587, rel=1e-15)
+        assert n == math.ceil(3.0 * 12 * f.max() / f.min()) == 344
+    dt, _, n = FlutterProblem.time_step(prob, 400.0)           # above 368 m/s the bound takes over
+    assert dt == pytest.approx(0.6, rel=1e-12) and n > 344

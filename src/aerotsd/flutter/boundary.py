@@ -32,7 +32,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .search import FlutterPoint, FlutterProblem, ResponseSettings, find_flutter
+from .search import FlutterPoint, FlutterProblem, ResponseSettings, find_flutter, inner_note
 from .store import cached_sample, checkpoint_path, fingerprint, load_checkpoint, save_checkpoint, write_point_group
 
 __all__ = ["CSV_COLUMNS", "load_structure", "check_time_steps", "response_settings", "solve_point", "run_flutter_case", "write_boundary_csv",
@@ -169,6 +169,9 @@ def solve_point(case, base_dir, point, model, *, threads: int | None = None, ver
         if log:
             log(f"M {point.mach:.3f}: FAILED: {fp.message}")
     fp.wall_time_s = _time.perf_counter() - t0
+    note = inner_note(fp.samples, f.max_inner)
+    if log and note:
+        log(f"M {point.mach:.3f}: note: {note}")
     if checkpoint is not None:
         save_checkpoint(checkpoint, stamp, fp.samples, fp)
     if log and fp.status == "ok":

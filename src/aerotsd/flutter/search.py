@@ -408,8 +408,20 @@ class FlutterProblem:
 GROWTH_CUT = 10.0
 
 
-#: a response whose steps used all max_inner internal iterations this often is reported as stalled
+#: a point whose responses used all max_inner internal iterations in more than this fraction of
+#: their steps gets a note (the tolerances inner_tol, q_tol were not met there)
 INNER_STALL_FRACTION = 0.5
+
+
+def inner_note(samples, max_inner: int) -> str | None:
+    """The note on the internal iterations of a point's responses, or None if they met their
+    tolerances in at least half of the steps."""
+    f = [s.inner_at_max for s in samples if math.isfinite(s.inner_at_max)]
+    if not f or max(f) <= INNER_STALL_FRACTION:
+        return None
+    return (f"internal iterations: {100 * max(f):.0f} % of the steps of a response used all flutter.max_inner = "
+            f"{max_inner} without meeting flutter.inner_tol / q_tol (the step was accepted as it was); raise "
+            "max_inner or check the convergence with a step study")
 
 
 def response_damping(problem: FlutterProblem, velocity: float, log=None, *, density: float | None = None,
@@ -440,10 +452,6 @@ def response_damping(problem: FlutterProblem, velocity: float, log=None, *, dens
     if h.inner:
         inner = np.asarray(h.inner)
         smp.inner_mean, smp.inner_at_max = float(inner.mean()), float(np.mean(inner >= s.max_inner))
-        if log and smp.inner_at_max > INNER_STALL_FRACTION:
-            log(f"  M {problem.mach:.3f}  V {velocity:7.2f} m/s: warning: {100 * smp.inner_at_max:.0f} % of the "
-                f"steps used all flutter.max_inner = {s.max_inner} internal iterations without meeting "
-                f"flutter.inner_tol / q_tol (stalled inner iteration)")
     f = problem.model.frequencies_hz
     q = h.arrays()["q"]
     if diverged:
@@ -482,7 +490,8 @@ def response_damping(problem: FlutterProblem, velocity: float, log=None, *, dens
         ld = "" if smp.log_decrement_damping is None else f" (log dec {smp.log_decrement_damping:+.4f})"
         cut = "" if smp.note is None else f"; flow diverged at step {len(h.q) + 1}, identified before it"
         log(f"  M {problem.mach:.3f}  V {velocity:7.2f} m/s: critical mode {crit.frequency_hz:6.2f} Hz, "
-            f"damping {crit.damping_ratio:+.4f}{ld}; {len(h.q)} steps{cut}, {smp.wall_time_s:.1f} s")
+            f"damping {crit.damping_ratio:+.4f}{ld}; {len(h.q)} steps, inner {smp.inner_mean:.1f} of "
+            f"{s.max_inner} ({100 * smp.inner_at_max:.0f} % at max){cut}, {smp.wall_time_s:.1f} s")
     return smp
 
 
