@@ -154,7 +154,9 @@ class FlutterPoint:
     between the two closest samples of opposite sign; fsi = V / (b_s omega_alpha sqrt(mu)) (NaN
     without a mass ratio or the references); freq_ratio = omega_f / omega_alpha (NaN without
     omega_alpha); eas_m_s, keas, dynamic_pressure_pa, reduced_frequency (omega_f b_ref / V),
-    critical_mode (1-based in-vacuo mode that dominates the flutter mode), altitude_m (ISA; the
+    critical_mode (1-based; TSD: the in-vacuo mode whose coordinate, weighted by sqrt(K_r), carries
+    most of the flutter mode in the unstable response nearest flutter; doublet lattice: the in-vacuo
+    mode the fluttering k-method branch starts from), altitude_m (ISA; the
     flutter altitude of a matched search), speed_of_sound_m_s and mach_of_speed = V / a (where the
     altitude is known), search ("density" or "matched"); samples: every response, in the order
     computed. status "ok" or "failed" (then message says why and the speed is NaN).
