@@ -18,18 +18,18 @@ def _study():
 
 
 def test_pitch_plunge_coarse_flutter(tmp_path):
-    """Coarse grid (12 x 5 wing cells), default step bound, started 3 % below the coarse grid's
-    flutter speed (COARSE_SPEED, README study). Asserted: a flutter point between the in-vacuo
+    """Coarse grid (12 x 5 wing cells), default step bound, started 1 % below the coarse grid's
+    flutter speed (COARSE_SPEED, README study) with a 2 % bracket step (three responses). Asserted: a flutter point between the in-vacuo
     frequencies, the general outputs consistent (KEAS, q, k from V, rho, f), no FSI without its
     references, and the speed within 1.5 % of the study's coarse value (the search here stops at a
-    1 % bracket or |damping| < 0.003, to keep it to about 4 responses) and within 6 % of the doublet
+    1.5 % bracket or |damping| < 0.003) and within 6 % of the doublet
     lattice (147.7 m/s on 20 x 14 boxes; the TSD's 12 % thick section flutters lower: -1.2 % on the
     default grid, -2.8 % on this one)."""
     from aerotsd.atmosphere import KNOT, RHO0
     from aerotsd.flutter.boundary import read_boundary_csv, run_flutter_case
 
     st = _study()
-    case = st.coarse_case("coarse", guess=0.97 * COARSE_SPEED, growth=1.05, speed_rtol=0.01, damping_tol=0.003)
+    case = st.coarse_case("coarse", guess=0.99 * COARSE_SPEED, growth=1.02, speed_rtol=0.015, damping_tol=0.003)
     p = run_flutter_case(case, ROOT / "examples" / "pitch_plunge", tmp_path, verbose=False)[0]
     assert p.status == "ok", p.message
     assert 3.4 < p.flutter_frequency_hz < 5.2

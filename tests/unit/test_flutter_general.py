@@ -188,3 +188,38 @@ def test_agard_example_steps_are_those_of_before():
         assert n == math.ceil(3.0 * 12 * f.max() / f.min()) == 344
     dt, _, n = FlutterProblem.time_step(prob, 400.0)           # above 368 m/s the bound takes over
     assert dt == pytest.approx(0.6, rel=1e-12) and n > 344
+
+
+def test_matched_tsd_search_is_consistent_with_the_isa(monkeypatch):
+    """The TSD matched search (fake responses whose damping is linear in the equivalent air speed,
+    zero at 90 m/s EAS): the root is found to round-off in EAS, and the reported altitude, speed,
+    density, KEAS and q agree with the ISA at that altitude to 1e-9; each response ran at V = M a(h),
+    rho = rho(h) of its own altitude."""
+    from types import SimpleNamespace
+
+    import aerotsd.flutter.search as S
+    from aerotsd.atmosphere import equivalent_airspeed
+
+    calls = []
+
+    def fake(problem, v, log=None, density=None, f_estimate=None):
+        calls.append((v, density))
+        eas = float(equivalent_airspeed(v, density))
+        z = 0.02 * (90.0 - eas) / 10.0
+        m = _mode(4.0, z)
+        return S.DampingSample(v, z, 4.0, modes=(m,))
+
+    monkeypatch.setattr(S, "response_damping", fake)
+    prob = SimpleNamespace(mach=0.6, density=isa(10000.0).density_kg_m3, mass_ratio=None, steady_wall_time_s=0.0,
+                           c_ref=1.0, model=SimpleNamespace(damping_ratios=np.zeros(2)))
+    fp = S.find_flutter(prob, 0.0, search="matched", altitude_m=10000.0)
+    at = isa(fp.altitude_m)
+    assert fp.eas_m_s == pytest.approx(90.0, rel=1e-10)
+    assert fp.flutter_speed_m_s == pytest.approx(0.6 * at.speed_of_sound_m_s, rel=1e-9)
+    assert fp.density == pytest.approx(at.density_kg_m3, rel=1e-9)
+    assert fp.keas == pytest.approx(90.0 / KNOT, rel=1e-10)
+    assert fp.dynamic_pressure_pa == pytest.approx(0.7 * at.pressure_pa * 0.36, rel=1e-9)
+    for v, rho in calls:
+        h = S.matched_state(0.6, float(equivalent_airspeed(v, rho)))[0]
+        assert v == pytest.approx(0.6 * isa(h).speed_of_sound_m_s, rel=1e-9)
+        assert rho == pytest.approx(isa(h).density_kg_m3, rel=1e-9)
