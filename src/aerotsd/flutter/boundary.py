@@ -213,8 +213,8 @@ def check_time_steps(case, model, points=None) -> list[str]:
         dt = min(1.0 / (steps * fmax), f.max_time_step * c_r / p.velocity_guess) * p.velocity_guess / c_r
         if dt > default_max * (1 + 1e-9):
             out.append(f"flutter.max_time_step = {f.max_time_step}: the step at M {p.mach:.3f} and the starting "
-                       f"speed {p.velocity_guess:.1f} m/s is {dt:.2f} c_r/U, above {default_max} c_r/U (the flutter "
-                       "speed is then under-predicted: examples/pitch_plunge/README.md)")
+                       f"speed {p.velocity_guess:.1f} m/s is {dt:.2f} c_r/U, above {default_max} c_r/U, where the "
+                       "time-step error of the flutter speed grows as dt^2 (examples/pitch_plunge/README.md)")
         if steps < MIN_STEPS_PER_PERIOD:
             out.append(f"flutter.{field} = {steps}: fewer than {MIN_STEPS_PER_PERIOD} steps per period of the "
                        f"highest mode ({fmax:.2f} Hz)")
