@@ -42,15 +42,24 @@ def _trailing(px, py, ax, ay, sign):
 
 @nb.njit(cache=True, inline="always")
 def _i1_series(u1, k1, la, lc):
-    """I1(u1 >= 0, k1) by the exponential fit: e^{-i k1 u1} [F(u1) - i k1 sum a_n e^{-n c u1} / (n c + i k1)]."""
-    e = math.exp(-lc * u1)
+    """I1(u1, k1) by the exponential fit: for u1 >= 0 e^{-i k1 u1} [F(u1) - i k1 sum a_n e^{-n c u1} /
+    (n c + i k1)], F = 1 - u1 / sqrt(1 + u1^2); for u1 < 0 2 Re I1(0) - Re I1(-u1) + i Im I1(-u1)
+    (both sums in one loop, sharing 1 / (n c + i k1))."""
+    ua = abs(u1)
+    e = math.exp(-lc * ua)
     en = 1.0
     s = 0.0j
+    s0 = 0.0j
     for n in range(la.size):
         en *= e
-        s += la[n] * en / complex((n + 1) * lc, k1)
-    f = 1.0 - u1 / math.sqrt(1.0 + u1 * u1)
-    return complex(math.cos(k1 * u1), -math.sin(k1 * u1)) * (f - 1j * k1 * s)
+        t = la[n] / complex((n + 1) * lc, k1)
+        s += t * en
+        s0 += t
+    f = 1.0 - ua / math.sqrt(1.0 + ua * ua)
+    a = complex(math.cos(k1 * ua), -math.sin(k1 * ua)) * (f - 1j * k1 * s)
+    if u1 >= 0.0:
+        return a
+    return complex(2.0 * (1.0 - 1j * k1 * s0).real - a.real, a.imag)
 
 
 @nb.njit(cache=True, inline="always")
@@ -67,11 +76,7 @@ def _increment(x0, y0, mach, om, gl_x, gl_w, la, lc):
     u1 = (mach * R - x0) / (b2 * r1)
     k1 = om * r1
     if gl_x.size == 0:
-        if u1 >= 0.0:
-            i1 = _i1_series(u1, k1, la, lc)
-        else:                      # I1(u1) = 2 Re I1(0) - Re I1(-u1) + i Im I1(-u1)
-            a = _i1_series(-u1, k1, la, lc)
-            i1 = complex(2.0 * _i1_series(0.0, k1, la, lc).real - a.real, a.imag)
+        i1 = _i1_series(u1, k1, la, lc)
     else:
         th1 = math.atan(u1)
         half = 0.5 * (0.5 * math.pi - th1)
