@@ -73,7 +73,8 @@ def test_flutter_point_matches_experiment(boundary, mach):
 def test_tsd_agrees_with_doublet_lattice_at_low_mach(boundary, tmp_path, mach):
     """Cross-verification with an independent method: at M = 0.499 and 0.678 the flow is linear
     potential flow for both, so the TSD point and the doublet-lattice k method (same case,
-    20 x 14 boxes) must agree. Observed: FSI 1.0 / 1.2 %, frequency ratio 2.2 / 2.2 % apart.
+    20 x 14 boxes, I1 by the exponential fit) must agree. Observed: FSI 0.8 / 1.2 %, frequency
+    ratio 2.7 / 2.9 % apart (1.0 / 1.2 % and 2.2 / 2.2 % with the former quadrature and bisection).
     Bounds 2.5 % and 4 %: the TSD's grid and step (0.7 %), the lattice (0.7 %) and the 4 %
     thickness the DLM leaves out."""
     from aerotsd.flutter.linear import run_dlm_case

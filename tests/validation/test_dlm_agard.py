@@ -2,11 +2,11 @@
 linear cross-check of the TSD boundary, on the example case (CUPyDO shapes and generalised
 masses, Yates' FE frequencies, g = 0; experiment Yates 1987).
 
-Observed on the default 20 x 14 lattice (M 0.499 / 0.678 / 0.901): FSI 0.4488 / 0.4279 / 0.3709
-(+0.7 / +2.5 / +0.2 %), frequency ratio 0.5866 / 0.5330 / 0.4298 (+9.6 / +12.9 / +1.7 %). The
-TSD run of the same case gives FSI 0.4445 / 0.4229 / 0.3625 and ratio 0.5742 / 0.5213 / 0.4215:
-within 1.0-1.2 % of the DLM in index and 2.2 % in frequency at M 0.499-0.678, where both are
-linear potential flow. Linear theory with this structure therefore puts the M = 0.678 frequency
+Observed on the default 20 x 14 lattice (M 0.499 / 0.678 / 0.901; I1 by Laschka's fit, the
+crossing by regula falsi): FSI 0.4480 / 0.4278 / 0.3719 (+0.5 / +2.5 / +0.5 %), frequency ratio
+0.5896 / 0.5362 / 0.4321 (+10.1 / +13.6 / +2.3 %). The TSD run of the same case gives FSI
+0.4445 / 0.4229 / 0.3625 and ratio 0.5742 / 0.5213 / 0.4215: within 0.8-1.2 % of the DLM in index
+and 2.7-2.9 % in frequency at M 0.499-0.678, where both are linear potential flow. Linear theory with this structure therefore puts the M = 0.678 frequency
 even higher than the TSD does.
 """
 
