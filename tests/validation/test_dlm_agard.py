@@ -39,8 +39,8 @@ def coarse(tmp_path_factory):
 
 def test_dlm_flutter_speed_index_within_5_percent(coarse):
     """14 x 10 boxes: FSI within the TSD acceptance bound (5 %) of the experiment at the subsonic
-    points where linear theory holds (observed -0.1 / +1.8 / -0.2 % at M 0.499 / 0.678 / 0.901;
-    frequency ratio 0.5907 / 0.5364 / 0.4322)."""
+    points where linear theory holds (observed -0.3 / +1.8 / 0.0 % at M 0.499 / 0.678 / 0.901;
+    frequency ratio 0.5926 / 0.5389 / 0.4341)."""
     _, pts = coarse
     for p in pts[:3]:
         assert p.status == "ok", p.message
@@ -66,7 +66,7 @@ def test_dlm_outputs_and_supersonic_point(coarse):
 
 def test_dlm_lattice_convergence(coarse, tmp_path):
     """M = 0.678: 14 x 10 -> 20 x 14 boxes moves the index by 0.7 % and the frequency ratio by
-    0.6 % (observed); bound 1.5 % each."""
+    0.5 % (observed); bound 1.5 % each."""
     _, pts = coarse
     fine = _run(tmp_path, [0.678], 20, 14)[0]
     assert fine.fsi == pytest.approx(pts[1].fsi, rel=0.015)
