@@ -6,10 +6,10 @@ name: pitch_plunge_flutter
 geometry:
   planform: {root_chord: 1.0, tip_chord: 1.0, semispan: 2.0}   # m
   section: NACA 0012
-grid:
-  n_chord: 24
-  n_span: 10
-  dz0: 0.0208333      # 0.5 / n_chord root chords
+grid:                 # within 1 % of the grid-converged flutter speed (README.md)
+  n_chord: 36
+  n_span: 15
+  dz0: 0.0138889      # 0.5 / n_chord root chords
 steady:
   max_iter: 3000
   tol: 1.0e-5

@@ -3,8 +3,8 @@
 
     python examples/pitch_plunge/study.py --grid coarse --max-time-step 0.6 0.3 0.15 [--guess 140]
 
-Grids: coarse (12 x 5 wing cells, far field 5-6 root chords: the test suite's version), default
-(the case file's 24 x 10), fine (36 x 15). ``--max-time-step`` values are flutter.max_time_step
+Grids: coarse (12 x 5 wing cells, far field 5-6 root chords: the test suite's version), medium
+(24 x 10), fine (36 x 15, the case file's). ``--max-time-step`` values are flutter.max_time_step
 in c_r/U (the step is the smaller of it and 12 steps per 5.2 Hz period, 0.016 s = 2.4 c_r/U here).
 """
 
@@ -22,8 +22,8 @@ from aerotsd.io.flutter_case import FlutterCase
 HERE = Path(__file__).resolve().parent
 GRIDS = {
     "coarse": dict(n_chord=12, n_span=5, dz0=0.5 / 12, x_upstream=5.0, x_downstream=6.0, z_far=5.0, y_outboard=1.0),
-    "default": {},
-    "fine": dict(n_chord=36, n_span=15, dz0=0.5 / 36),
+    "medium": dict(n_chord=24, n_span=10, dz0=0.5 / 24),
+    "fine": dict(n_chord=36, n_span=15, dz0=0.5 / 36),        # the case file's
 }
 
 
