@@ -52,7 +52,7 @@ from .identify import IdentificationError, IdentifiedMode, logarithmic_decrement
 __all__ = [
     "ResponseSettings", "FlutterProblem", "DampingSample", "FlutterPoint", "FlutterSearchError",
     "response_damping", "find_flutter", "find_zero_crossing", "identify_coupled_modes",
-    "flutter_speed_index", "frequency_ratio", "load_experiment", "point_quantities", "MAX_TIME_STEP",
+    "flutter_speed_index", "frequency_ratio", "load_experiment", "point_quantities", "matched_state", "inner_note",
 ]
 
 
