@@ -56,8 +56,7 @@ def k_range(case, point, model) -> tuple[float, float]:
 
 
 def _sweep(lattice, boxes, model, mach, density, b, k_lo, k_hi, n_k, cache):
-    """k method over the sweep; if no branch crosses and the range was derived, extend it down
-    (higher speeds) twice by SPEED_SPAN^2."""
+    """The k method over n_k reduced frequencies from k_hi down to k_lo (geometric), A(k) cached."""
     from ..linear import k_method
 
     return k_method(lattice, boxes, model, mach, density, b, k_values=np.geomspace(k_hi, k_lo, n_k), cache=cache)
@@ -80,6 +79,7 @@ def dlm_point(case, point, model, lattice, boxes) -> tuple[FlutterPoint, dict]:
     cache: dict = {}
 
     def solve(density):
+        # a derived range that no branch crosses is extended down (higher speeds) twice by SPEED_SPAN^2
         lo = k_lo
         for _ in range(3 if derived else 1):
             res = _sweep(lattice, boxes, model, point.mach, density, b, lo, k_hi, d.n_k, cache)
