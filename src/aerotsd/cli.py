@@ -1,4 +1,4 @@
-"""Command line: thin sub-commands over the library (`aerotsd run|bench|modes|flutter|info`)."""
+"""Command line: thin sub-commands over the library (`aerotsd run|bench|modes|flutter|info|schema`)."""
 
 from __future__ import annotations
 
@@ -164,6 +164,18 @@ def _flutter(args) -> int:
     return 0
 
 
+def _schema(args) -> int:
+    from .io.schema_doc import case_reference
+
+    text = case_reference()
+    if args.output:
+        Path(args.output).write_text(text)
+        print(f"wrote {args.output}")
+    else:
+        print(text, end="")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="aerotsd", description="Transonic small-disturbance aeroelastic analysis")
     sub = p.add_subparsers(dest="command", required=True)
@@ -206,6 +218,9 @@ def build_parser() -> argparse.ArgumentParser:
     i = sub.add_parser("info", help="what a results.h5, flutter.h5 or checkpoint file holds")
     i.add_argument("files", nargs="+")
     i.set_defaults(func=_info)
+    sc = sub.add_parser("schema", help="print the case-file reference (every field of run and flutter cases)")
+    sc.add_argument("-o", "--output", help="write it to this file (docs/case-reference.md)")
+    sc.set_defaults(func=_schema)
     return p
 
 

@@ -2,11 +2,11 @@
 linear cross-check of the TSD boundary, on the example case (CUPyDO shapes and generalised
 masses, Yates' FE frequencies, g = 0; experiment Yates 1987).
 
-Observed on the default 20 x 14 lattice (M 0.499 / 0.678 / 0.901): FSI 0.4488 / 0.4279 / 0.3709
-(+0.7 / +2.5 / +0.2 %), frequency ratio 0.5866 / 0.5330 / 0.4298 (+9.6 / +12.9 / +1.7 %). The
-TSD run of the same case gives FSI 0.4445 / 0.4229 / 0.3625 and ratio 0.5742 / 0.5213 / 0.4215:
-within 1.0-1.2 % of the DLM in index and 2.2 % in frequency at M 0.499-0.678, where both are
-linear potential flow. Linear theory with this structure therefore puts the M = 0.678 frequency
+Observed on the default 20 x 14 lattice (M 0.499 / 0.678 / 0.901; I1 by Laschka's fit, the
+crossing by regula falsi): FSI 0.4480 / 0.4278 / 0.3719 (+0.5 / +2.5 / +0.5 %), frequency ratio
+0.5896 / 0.5362 / 0.4321 (+10.1 / +13.6 / +2.3 %). The TSD run of the same case gives FSI
+0.4445 / 0.4229 / 0.3625 and ratio 0.5742 / 0.5213 / 0.4215: within 0.8-1.2 % of the DLM in index
+and 2.7-2.9 % in frequency at M 0.499-0.678, where both are linear potential flow. Linear theory with this structure therefore puts the M = 0.678 frequency
 even higher than the TSD does.
 """
 
@@ -39,8 +39,8 @@ def coarse(tmp_path_factory):
 
 def test_dlm_flutter_speed_index_within_5_percent(coarse):
     """14 x 10 boxes: FSI within the TSD acceptance bound (5 %) of the experiment at the subsonic
-    points where linear theory holds (observed -0.1 / +1.8 / -0.2 % at M 0.499 / 0.678 / 0.901;
-    frequency ratio 0.5907 / 0.5364 / 0.4322)."""
+    points where linear theory holds (observed -0.3 / +1.8 / 0.0 % at M 0.499 / 0.678 / 0.901;
+    frequency ratio 0.5926 / 0.5389 / 0.4341)."""
     _, pts = coarse
     for p in pts[:3]:
         assert p.status == "ok", p.message
@@ -66,7 +66,7 @@ def test_dlm_outputs_and_supersonic_point(coarse):
 
 def test_dlm_lattice_convergence(coarse, tmp_path):
     """M = 0.678: 14 x 10 -> 20 x 14 boxes moves the index by 0.7 % and the frequency ratio by
-    0.6 % (observed); bound 1.5 % each."""
+    0.5 % (observed); bound 1.5 % each."""
     _, pts = coarse
     fine = _run(tmp_path, [0.678], 20, 14)[0]
     assert fine.fsi == pytest.approx(pts[1].fsi, rel=0.015)
@@ -80,13 +80,13 @@ def test_cli_aero_dlm(tmp_path, capsys):
 
     case = tmp_path / "case.yaml"
     case.write_text("name: tiny\ngeometry: {planform: agard445}\noutput: {plots: false}\n"
-                    "flutter: {points: experiment, dlm: {n_span: 6, n_chord: 4, n_k: 12}}\n")
+                    "flutter: {points: experiment, experiment: 'data:agard445/flutter_experiment.csv', b_s: 0.27935, omega_alpha: 239.3, dlm: {n_span: 6, n_chord: 4, n_k: 12}}\n")
     assert main(["flutter", str(case), "-o", str(tmp_path / "a"), "-q", "--aero", "dlm", "--mach", "0.678"]) == 0
     row = read_boundary_csv(tmp_path / "a" / "flutter_boundary.csv")[0]
     assert row["status"] == "ok" and 0.35 < row["fsi"] < 0.5
     assert main(["flutter", str(case), "-o", str(tmp_path / "b"), "-q", "--aero", "dlm", "--mach", "1.141"]) == 3
     assert "subsonic only" in capsys.readouterr().err
     case.write_text("name: tiny\ngeometry: {planform: agard445}\n"
-                    "flutter: {points: experiment, dlm: {k_min: 2.0, k_max: 1.0}}\n")
+                    "flutter: {points: experiment, experiment: 'data:agard445/flutter_experiment.csv', b_s: 0.27935, omega_alpha: 239.3, dlm: {k_min: 2.0, k_max: 1.0}}\n")
     assert main(["flutter", str(case), "-o", str(tmp_path / "c"), "-q", "--aero", "dlm"]) == 2
     assert "k_min" in capsys.readouterr().err
