@@ -34,7 +34,7 @@ geometry: {planform: agard445, section: NACA 65A004}
 grid: {n_chord: 10, n_span: 5, dz0: 0.06, x_upstream: 4, x_downstream: 5, z_far: 4, y_outboard: 1.0}
 steady: {max_iter: 200}
 output: {plots: false}
-flutter: {points: experiment, mach: MACH, steps_per_period: 8, periods: 2, max_inner: 2,
+flutter: {points: experiment, experiment: 'data:agard445/flutter_experiment.csv', b_s: 0.27935, omega_alpha: 239.3, mach: MACH, steps_per_period: 8, periods: 2, max_inner: 2,
           growth: 1.3, max_samples: 5}
 """
 ENV = dict(os.environ, NUMBA_NUM_THREADS="1", OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1")

@@ -16,7 +16,8 @@ from aerotsd.io.schema_doc import case_reference
 
 ROOT = Path(__file__).resolve().parents[2]
 PP = ROOT / "examples" / "pitch_plunge" / "flutter.yaml"
-EXAMPLES = sorted((ROOT / "examples").glob("*/*.yaml"))
+EXAMPLES = sorted(p for p in (ROOT / "examples").glob("*/*.yaml")
+                  if {"name", "flow"} <= set(yaml.safe_load(p.read_text()) or {}) or "flutter" in p.name)
 
 
 def _paths(data, prefix=""):

@@ -297,7 +297,7 @@ def test_oscillatory_planar_limit_is_the_planar_doublet_lattice():
     the planar method's parabolic finite-part integral."""
     pf = agard445_planform()
     lat = NonplanarLattice.from_panels(_wing(pf, 6, 4))
-    bl = BoxLattice.from_planform(pf, 6, 4)
+    bl = BoxLattice.from_planform(pf, 6, 4, n_gl=64)   # the quadrature form of I1, as the non-planar module
     om = 0.8
     w = lat.N[:, 2] * (-1.0 - 1j * om * (lat.P[:, 0] - 0.3))
     dcp = lat.pressures(0.678, om, w)

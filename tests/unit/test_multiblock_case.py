@@ -45,6 +45,17 @@ def test_tail_layout_builds_with_the_seed_methods():
     assert v.grid.y_p[0] == pytest.approx(h.grid.z[-1] - 0.15, abs=1e-12)
     # 526 weights bounded: every receiver inside the donor plane (1 for a convex combination)
     assert res.interfaces[1].transfer.amplification < 2.0
+    # a field symmetric in y gives ghost planes symmetric in y (both directions, to round-off)
+    for b in (h, v):
+        X = b.grid.x_nodes()[:, :, None]
+        Y = (b.grid.y[None, :, None] if b.orientation == "horizontal" else -b.grid.z[None, None, :])
+        Z = (b.grid.z[None, None, :] if b.orientation == "horizontal" else b.origin[2] + b.grid.y[None, :, None])
+        b.phi[...] = np.cos(X) * np.exp(-Y * Y) * (1.0 + Z)
+    for itf in res.interfaces:
+        itf.exchange()
+    gh, gv = h.ghost["zmax"], v.ghost["ymin"]
+    for g in (gh, gv):
+        assert np.allclose(g, g[:, ::-1], rtol=0, atol=1e-13, equal_nan=True) and np.isfinite(g).any()
     # symmetric layout: mirrored span faces, so left and right columns match exactly
     y = h.grid.y
     assert np.array_equal(y, -y[::-1])

@@ -204,7 +204,7 @@ def test_flutter_modes_vtk(tmp_path):
         name: tiny
         geometry: {planform: agard445, section: NACA 65A004}
         grid: {n_chord: 10, n_span: 5, dz0: 0.06, x_upstream: 4, x_downstream: 5, z_far: 4, y_outboard: 1.0}
-        flutter: {points: experiment, mach: [0.96]}
+        flutter: {points: experiment, experiment: 'data:agard445/flutter_experiment.csv', mach: [0.96]}
         """))
     case, base = load_flutter_case(tmp_path / "f.yaml")
     mb = read_vtm(write_modes_vtk(case, base, tmp_path / "modes.vtm"))

@@ -117,8 +117,9 @@ class SurfaceSpec(_SurfaceShape):
 class BlockSpec(_Model):
     """One TSD block: orientation, origin in the global frame, grid, face kinds, surfaces."""
 
-    name: str
-    orientation: Literal["horizontal", "vertical"] = "horizontal"
+    name: str = Field(description="block name (interfaces and results refer to it)")
+    orientation: Literal["horizontal", "vertical"] = Field("horizontal", description="horizontal: y_b = y, z_b = z; "
+                                                                                     "vertical: y_b = z, z_b = -y")
     origin: tuple[float, float, float] = Field((0.0, 0.0, 0.0), description="global position of the block "
                                                                             "origin (case length units)")
     surfaces: list[SurfaceSpec] = Field([], description="lifting surfaces in the block's plane (none: an "
@@ -148,7 +149,7 @@ class BlockSpec(_Model):
 class InterfaceSpec(_Model):
     """Two faces ``block.face`` sharing one plane; each block's ghost plane is filled from the other."""
 
-    faces: tuple[str, str]
+    faces: tuple[str, str] = Field(description="the two faces, 'block.face' each (e.g. horizontal.zmax)")
     methods: tuple[Literal["auto", "akima760", "akima526"], Literal["auto", "akima760", "akima526"]] = Field(
         ("auto", "auto"), description="method filling the first / second face's ghost plane; auto: 760 for a "
                                       "rectangular donor plane, else 526")
@@ -237,9 +238,9 @@ class Case(_Model):
     geometry: Geometry | None = None
     grid: Grid = Grid()
     block: Block = Block()
-    blocks: list[BlockSpec] | None = None
-    interfaces: list[InterfaceSpec] = []
-    reference: Reference = Reference()
+    blocks: list[BlockSpec] | None = Field(None, description="the blocks of a configuration (instead of geometry)")
+    interfaces: list[InterfaceSpec] = Field([], description="pairs of block faces sharing a plane (ghost planes)")
+    reference: Reference = Field(Reference(), description="reference length and area of the loads")
     run: Run = Run()
     output: Output = Output()
 
@@ -251,7 +252,8 @@ class Case(_Model):
     @model_validator(mode="after")
     def _one_form(self):
         if (self.geometry is None) == (self.blocks is None):
-            raise ValueError("give either geometry (one wing) or blocks (a configuration), not both or neither")
+            raise ValueError("geometry / blocks: give either geometry (one wing) or blocks (a configuration), "
+                             "not both or neither")
         if self.blocks is not None:
             names = [b.name for b in self.blocks]
             dup = sorted({n for n in names if names.count(n) > 1})
@@ -299,6 +301,9 @@ def _format(err: ValidationError) -> str:
                                                                "AspectRatio", "Stations", "Coefficients")))
         msg = "unknown key (not allowed here)" if e["type"] == "extra_forbidden" else e["msg"]
         got = e["type"] != "missing" and not isinstance(e.get("input"), dict)
+        if not name:        # a check of the whole case: its message names the fields
+            lines.append(f"  {msg.removeprefix('Value error, ')}")
+            continue
         lines.append(f"  {name}: {msg}" + (f" (got {e['input']!r})" if got else ""))
     return "\n".join(lines)
 
