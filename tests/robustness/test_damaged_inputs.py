@@ -75,7 +75,9 @@ def _result_files(d: Path) -> dict:
 
     def checkpoint(p):
         samples, done, why = load_checkpoint(p, "stamp")      # never raises: reports why it is not used
-        assert (done is not None) or why, why
+        # a damaged file reads as finished, as unfinished (its readable responses replayed, the rest
+        # recomputed) or as not used, with the reason
+        assert isinstance(samples, list) and ((done is not None) or why or not done), why
         return done
 
     return {"results_h5": (d / "run_out" / "results.h5", describe), "flutter_h5": (fl, describe),

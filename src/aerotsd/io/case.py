@@ -64,12 +64,14 @@ class ControlSurfaceSpec(_Model):
 class _SurfaceShape(_Model):
     """Planform, sections, twist and control surfaces of one lifting surface."""
 
-    planform: Literal["agard445", "f5"] | Trapezoid | AspectRatio | Stations
-    section: str | dict = "flat plate"
-    tip_section: str | dict | None = None
-    twist_deg: tuple[float, float] = (0.0, 0.0)
-    incidence_deg: float = 0.0
-    control_surfaces: list[ControlSurfaceSpec] = []
+    planform: Literal["agard445", "f5"] | Trapezoid | AspectRatio | Stations = Field(
+        description="agard445, f5, or a form: trapezoid (root_chord, tip_chord, semispan, sweep_le_deg), "
+                    "aspect ratio (aspect_ratio, taper_ratio, sweep_le_deg, root_chord) or stations (y, x_le, chord)")
+    section: str | dict = Field("flat plate", description="root section (e.g. 'NACA 0012', 'biconvex 5%', a table)")
+    tip_section: str | dict | None = Field(None, description="tip section; thickness and camber blend linearly")
+    twist_deg: tuple[float, float] = Field((0.0, 0.0), description="twist at root and tip, deg, nose up")
+    incidence_deg: float = Field(0.0, description="incidence added to the twist, deg, nose up")
+    control_surfaces: list[ControlSurfaceSpec] = Field([], description="control surfaces (hinge, span range)")
 
 
 class Geometry(_SurfaceShape):
@@ -126,8 +128,9 @@ class BlockSpec(_Model):
                                                          "empty block, whose grid follows `mapping`)")
     mapping: SurfaceSpec | None = Field(None, description="empty block: the planform its sheared grid follows "
                                                           "(no surface is made of it)")
-    grid: Grid = Grid()
-    faces: dict[FaceName, Literal["farfield", "symmetry", "antisymmetry", "interface"]] = {}
+    grid: Grid = Field(Grid(), description="the block's sheared grid (distances in root chords)")
+    faces: dict[FaceName, Literal["farfield", "symmetry", "antisymmetry", "interface"]] = Field(
+        {}, description="boundary kind of each face (default: ymin symmetry, others far field; interfaces set theirs)")
     y_inboard: float | None = Field(None, ge=0.0, description="far-field extension below the lowest surface "
                                                               "edge, in spans (default: y_outboard when the "
                                                               "ymin face is not symmetry or interface, else 0)")
