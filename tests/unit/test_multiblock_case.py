@@ -45,7 +45,8 @@ def test_tail_layout_builds_with_the_seed_methods():
     assert v.grid.y_p[0] == pytest.approx(h.grid.z[-1] - 0.15, abs=1e-12)
     # 526 weights bounded: every receiver inside the donor plane (1 for a convex combination)
     assert res.interfaces[1].transfer.amplification < 2.0
-    # a field symmetric in y gives ghost planes symmetric in y (both directions, to round-off)
+    # a field symmetric in y: the 760 ghost plane is symmetric to round-off; the 526 one only to
+    # the interpolation error (its lattice triangulation splits every cell the same way)
     for b in (h, v):
         X = b.grid.x_nodes()[:, :, None]
         Y = (b.grid.y[None, :, None] if b.orientation == "horizontal" else -b.grid.z[None, None, :])
@@ -54,8 +55,9 @@ def test_tail_layout_builds_with_the_seed_methods():
     for itf in res.interfaces:
         itf.exchange()
     gh, gv = h.ghost["zmax"], v.ghost["ymin"]
-    for g in (gh, gv):
-        assert np.allclose(g, g[:, ::-1], rtol=0, atol=1e-13, equal_nan=True) and np.isfinite(g).any()
+    assert np.allclose(gh, gh[:, ::-1], rtol=0, atol=1e-13, equal_nan=True) and np.isfinite(gh).any()
+    asym = np.nanmax(np.abs(gv - gv[:, ::-1])) / np.nanmax(np.abs(gv))
+    assert 0.0 < asym < 2e-2            # measured 8.9e-3 of the largest |phi| on this coarse plane (8 chord cells)
     # symmetric layout: mirrored span faces, so left and right columns match exactly
     y = h.grid.y
     assert np.array_equal(y, -y[::-1])
