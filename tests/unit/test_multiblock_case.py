@@ -45,8 +45,8 @@ def test_tail_layout_builds_with_the_seed_methods():
     assert v.grid.y_p[0] == pytest.approx(h.grid.z[-1] - 0.15, abs=1e-12)
     # 526 weights bounded: every receiver inside the donor plane (1 for a convex combination)
     assert res.interfaces[1].transfer.amplification < 2.0
-    # a field symmetric in y: the 760 ghost plane is symmetric to round-off; the 526 one only to
-    # the interpolation error (its lattice triangulation splits every cell the same way)
+    # a field symmetric in y: both ghost planes are symmetric to round-off (760 by construction,
+    # 526 by the reflection-averaged matrix; without it 8.9e-3 of the largest |phi|)
     for b in (h, v):
         X = b.grid.x_nodes()[:, :, None]
         Y = (b.grid.y[None, :, None] if b.orientation == "horizontal" else -b.grid.z[None, None, :])
@@ -57,7 +57,7 @@ def test_tail_layout_builds_with_the_seed_methods():
     gh, gv = h.ghost["zmax"], v.ghost["ymin"]
     assert np.allclose(gh, gh[:, ::-1], rtol=0, atol=1e-13, equal_nan=True) and np.isfinite(gh).any()
     asym = np.nanmax(np.abs(gv - gv[:, ::-1])) / np.nanmax(np.abs(gv))
-    assert 0.0 < asym < 2e-2            # measured 8.9e-3 of the largest |phi| on this coarse plane (8 chord cells)
+    assert asym < 1e-13 and np.isfinite(gv).any()
     # symmetric layout: mirrored span faces, so left and right columns match exactly
     y = h.grid.y
     assert np.array_equal(y, -y[::-1])

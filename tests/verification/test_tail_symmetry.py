@@ -1,14 +1,11 @@
 """Issue 10, acceptance 3: symmetry of the horizontal + vertical tail at alpha = beta = 0.
 
 The tail is symmetric about the fin's plane y = 0 (mirrored span faces in the horizontal block,
-a vertical block symmetric in z_b = -y). The TOMS 760 transfer into the horizontal block keeps a
-symmetric field symmetric to round-off (tests/unit/test_multiblock_case.py), but the TOMS 526
-transfer into the vertical block does not: its triangulation of the structured donor plane
-splits every cell along the same diagonal (the cocircular tie-break), which is not mirror
-symmetric, so left and right differ by the interpolation error, O(h^3) in the donor spacing.
-The issue asks for round-off; measured here 1.2e-3 of the peak Cp on the horizontal tails, so
-the bound is 3e-3 of the peak until a mirror-symmetric 526 set-up is found (open). The
-fin's interference makes the upper and lower horizontal-tail Cp differ (reported); without the
+a vertical block symmetric in z_b = -y). Both transfers keep a symmetric field symmetric to
+round-off: TOMS 760 by construction, TOMS 526 through its reflection-averaged matrix
+(multiblock/interface.py; with the plain 526 matrix, whose lattice triangulation splits every
+cell along the same diagonal, left and right differed by 1.2e-3 of the peak Cp). Bound: 1e-12
+of the peak Cp after 1200 iterations (measured 1.9e-15). The fin's interference makes the upper and lower horizontal-tail Cp differ (reported); without the
 vertical block the biconvex tails at zero incidence have upper = lower Cp to round-off.
 A coarse version of examples/tail/steady_M090.yaml (M = 0.90), marched 100 time steps (the
 combined model's steady march converges slowly; symmetry holds at every iterate).
@@ -51,7 +48,7 @@ def test_tail_symmetry_and_interference():
     asym = max(np.abs(left.cp_pos[:, ::-1] - right.cp_pos).max(), np.abs(left.cp_neg[:, ::-1] - right.cp_neg).max())
     fin_lr = np.abs(fin.cp_pos - fin.cp_neg).max()
     print(f"left - right horizontal-tail Cp {asym / peak:.2e} of the peak; fin sides {fin_lr / peak:.2e}")
-    assert asym <= 3e-3 * peak and fin_lr <= 3e-3 * peak
+    assert asym <= 1e-12 * peak and fin_lr <= 1e-12 * peak
     interference = np.abs(right.cp_pos - right.cp_neg).max()
     print(f"upper - lower horizontal-tail Cp: max {interference:.4f} (peak |Cp| {peak:.3f})")
     assert interference > 1e-3 * peak          # the fin's interference is seen

@@ -15,6 +15,14 @@ depends on a triangle spanning a concave part of the donor outline, where 526's 
 large, nor on Akima's extrapolation beyond the hull, which grows quadratically: with every
 receiver in a donor cell the 526 weights stay bounded (max row sum of |W| reported as
 ``amplification``; about 1-2 where 526 is stable, against ~10 at the hull of a sheared plane).
+
+Mirror symmetry. On a structured plane many neighbour distances and circumcircle tests tie, and
+526's tie-breaks (nearest points, the diagonal of each cell) are not mirror symmetric, so a
+symmetric field came back asymmetric by the interpolation error. When both planes and the
+coverage are mirror images of themselves (the tail about the fin's plane), the 526 matrix W is
+replaced by (W + R W D) / 2, R and D the reflections of receivers and donor nodes: an
+interpolant as accurate as W that commutes with the reflection, so symmetric data give
+symmetric ghost planes to round-off.
 """
 
 from __future__ import annotations
@@ -22,6 +30,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.sparse as sp
 from matplotlib.path import Path as _Path
 
 from ..interp import Akima526Operator, Akima760Operator
@@ -122,7 +131,15 @@ class PlaneTransfer:
                 pad_v = 3.0 * (1.0 if index else max(np.max(np.abs(np.diff(vd, axis=1))), 1e-12))
                 keep = ((su >= tu.min() - pad_u) & (su <= tu.max() + pad_u)
                         & (sv >= tv.min() - pad_v) & (sv <= tv.max() + pad_v))
-            op = _Restricted526(Akima526Operator(su[keep], sv[keep], tu, tv, ncp=ncp), keep.ravel())
+            w = Akima526Operator(su[keep], sv[keep], tu, tv, ncp=ncp).matrix.tocoo()
+            cols = np.flatnonzero(keep.ravel())[w.col]
+            w = sp.csr_matrix((w.data, (w.row, cols)), shape=(uq.size, ud.size))
+            for axis in (0, 1):
+                perms = _mirror_permutations(ud, vd, ur, vr, mask, axis)
+                if perms is not None:           # impose the planes' mirror symmetry (docstring)
+                    pr, pd = perms
+                    w = (0.5 * (w + w[pr][:, pd])).tocsr()
+            op = _Linear(w)
             method = "akima526-index" if index else "akima526"
         else:
             raise InterfaceError(f"interface.method: must be auto, akima760 or akima526, got '{method}'")
@@ -132,7 +149,7 @@ class PlaneTransfer:
     def amplification(self) -> float:
         """Max over receivers of sum |w| (1 for an interpolant with positive weights)."""
         if self.method.startswith("akima526"):
-            return float(np.abs(self.operator.op.matrix).sum(axis=1).max()) if self.mask.any() else 0.0
+            return float(np.abs(self.operator.matrix).sum(axis=1).max()) if self.mask.any() else 0.0
         return float("nan")
 
     def __call__(self, values: np.ndarray) -> np.ndarray:
@@ -150,12 +167,37 @@ class PlaneTransfer:
         return out
 
 
-class _Restricted526:
-    def __init__(self, op, keep):
-        self.op, self.keep = op, keep
+class _Linear:
+    """A transfer that is one sparse matrix on the donor plane's values (526)."""
+
+    def __init__(self, matrix):
+        self.matrix = matrix
 
     def __call__(self, z):
-        return np.asarray(self.op(z[self.keep])).ravel()
+        return self.matrix @ z
+
+
+def _mirror_permutations(ud, vd, ur, vr, mask, axis: int, rtol: float = 1e-10):
+    """Index permutations (covered receivers, donor nodes) of the reflection that reverses plane
+    axis ``axis`` when both node planes (and the coverage) are mirror images of themselves about
+    one line; None otherwise."""
+    c, o = (ud, vd) if axis == 0 else (vd, ud)
+    cr, orr = (ur, vr) if axis == 0 else (vr, ur)
+    rev = (lambda a: a[::-1]) if axis == 0 else (lambda a: a[:, ::-1])
+    scale = max(np.ptp(c), np.ptp(o), 1e-300)
+    mid = 0.5 * (c.max() + c.min())
+    tol = rtol * scale
+    sym = (np.abs(c + rev(c) - 2.0 * mid).max() <= tol and np.abs(o - rev(o)).max() <= tol
+           and np.abs(cr + rev(cr) - 2.0 * mid).max() <= tol and np.abs(orr - rev(orr)).max() <= tol
+           and np.array_equal(mask, rev(mask)))
+    if not sym:
+        return None
+    ids = np.arange(mask.size).reshape(mask.shape)
+    pos = np.full(mask.size, -1)
+    pos[ids[mask]] = np.arange(int(mask.sum()))
+    pr = pos[rev(ids)[mask]]
+    pd = rev(np.arange(ud.size).reshape(ud.shape)).ravel()
+    return pr, pd
 
 
 def face_plane(solver, face: str, ghost: bool = False) -> np.ndarray:
