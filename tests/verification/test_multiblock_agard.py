@@ -30,8 +30,15 @@ GRID = dict(n_chord=16, n_span=8, x_upstream=5.0, x_downstream=6.0, z_far=5.0, d
 WING = dict(planform="agard445", section="naca65a004")
 
 
+TIP_BLEND = 0.66    # the default of the half-span grid (the tip chord), also given to the full-span one
+PITCH = dict(kind="forced", steady=dict(max_iter=3000),
+             motion=dict(kind="pitch", amplitude_deg=0.5, reduced_frequency=0.2, axis_x=0.5),
+             steps_per_cycle=48, cycles=3, max_inner=6)
+
+
 def _single(mach, run=None):
-    return Case.model_validate(dict(name="single", flow=dict(mach=mach, alpha_deg=1.0), geometry=WING, grid=GRID,
+    return Case.model_validate(dict(name="single", flow=dict(mach=mach, alpha_deg=1.0), geometry=WING,
+                                    grid=dict(GRID, tip_blend=TIP_BLEND),
                                     run=run or dict(steady=dict(max_iter=3000))))
 
 
@@ -47,9 +54,24 @@ def _split_case(mach, z_i, sweep_upper, run=None):
                  mapping=dict(name="upper_grid", planform=dict(root_chord=C_R, tip_chord=C_R,
                                                                semispan=0.762, sweep_le_deg=sweep_upper)),
                  grid=dict(GRID, cluster_le=0.4), faces=dict(ymin="symmetry"))
-    lower = dict(name="lower", surfaces=[dict(name="wing", **WING, n_span=8)], grid=GRID)
+    lower = dict(name="lower", surfaces=[dict(name="wing", **WING, n_span=8)], grid=dict(GRID, tip_blend=TIP_BLEND))
     return Case.model_validate(dict(name="split", flow=dict(mach=mach, alpha_deg=1.0), blocks=[lower, upper],
                                     interfaces=[dict(faces=["lower.zmax", "upper.zmin"])],
+                                    run=run or dict(steady=dict(max_iter=3000))))
+
+
+def _crossing_case(mach, z_i, run=None):
+    """The full-span wing (left and right AGARD wings) below an empty vertical block, as the tail's
+    horizontal and vertical blocks. The full-span grid's right half is the half-span grid (the same
+    span faces, half the outboard extension in block spans, the same tip blend)."""
+    lower = dict(name="lower", surfaces=[dict(name="wing_left", **WING, n_span=8, side="left"),
+                                         dict(name="wing", **WING, n_span=8)],
+                 grid=dict(GRID, y_outboard=0.5 * GRID["y_outboard"], tip_blend=TIP_BLEND), faces=dict(ymin="farfield"))
+    upper = dict(name="upper", orientation="vertical", origin=[0.0, 0.0, z_i],
+                 mapping=dict(name="fin_grid", planform=dict(root_chord=C_R, tip_chord=C_R, semispan=0.762)),
+                 grid=dict(GRID, cluster_le=0.4, y_outboard=3.0))
+    return Case.model_validate(dict(name="crossing", flow=dict(mach=mach, alpha_deg=1.0), blocks=[lower, upper],
+                                    interfaces=[dict(faces=["lower.zmax", "upper.ymin"])],
                                     run=run or dict(steady=dict(max_iter=3000))))
 
 
@@ -73,3 +95,43 @@ def test_split_block_526_reproduces_single_block_m05(sweep_upper, methods):
     dcl, dcp = _compare(single, split)
     print(f"M 0.5, upper sweep {sweep_upper}: CL {100 * dcl:+.3f} %, max |dCp| {100 * dcp:.3f} % of peak")
     assert abs(dcl) < 5e-3 and dcp < 1e-2
+
+
+@pytest.mark.parametrize("mach", [0.5, pytest.param(0.9, marks=pytest.mark.slow)])
+def test_orientation_crossing_reproduces_single_block(mach):
+    single = execute(prepare(_single(mach)))
+    cross = execute(prepare(_crossing_case(mach, _interface_height(mach))))
+    assert single.steady.converged and cross.steady.converged, (single.steady.rms[-1:], cross.steady.rms[-1:])
+    assert tuple(i.method for i in cross.interfaces) == ("akima760", "akima526-index")
+    dcl, dcp = _compare(single, cross)
+    left, right = cross.surface_loads["wing_left"], cross.surface_loads["wing"]
+    asym = np.abs(left.cp_pos[:, ::-1] - right.cp_pos).max() / np.abs(right.cp_pos).max()
+    print(f"M {mach}, empty vertical block above: CL {100 * dcl:+.3f} %, max |dCp| {100 * dcp:.3f} % of peak, "
+          f"left-right {asym:.1e}")
+    assert abs(dcl) < 5e-3 and dcp < 1e-2 and asym < 1e-12
+
+
+@pytest.mark.slow
+def test_split_block_526_reproduces_single_block_m09():
+    single = execute(prepare(_single(0.9)))
+    split = execute(prepare(_split_case(0.9, _interface_height(0.9), 40.0)))
+    assert single.steady.converged and split.steady.converged, (single.steady.rms[-1:], split.steady.rms[-1:])
+    dcl, dcp = _compare(single, split)
+    print(f"M 0.9, upper sweep 40: CL {100 * dcl:+.3f} %, max |dCp| {100 * dcp:.3f} % of peak")
+    assert abs(dcl) < 5e-3 and dcp < 1e-2
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("layout", ["split", "crossing"])
+def test_pitching_wing_first_harmonic_lift_m09(layout):
+    """First-harmonic lift of the wing pitching about half its root chord, M = 0.9, k = 0.2 (the
+    issue's bounds: 1 % in magnitude, 1 deg in phase)."""
+    z_i = _interface_height(0.9)
+    single = execute(prepare(_single(0.9, run=PITCH)))
+    multi = execute(prepare((_split_case if layout == "split" else _crossing_case)(0.9, z_i, run=PITCH)))
+    assert single.error is None and multi.error is None
+    a, b = single.forced.harmonics["CL"], multi.forced.harmonics["CL"]
+    mag, phase = abs(b) / abs(a) - 1.0, np.degrees(np.angle(b / a))
+    print(f"pitch M 0.9 k 0.2, {layout}: |CL_1| {abs(a):.4f} vs {abs(b):.4f} ({100 * mag:+.3f} %), "
+          f"phase {np.degrees(np.angle(a)):.2f} vs {np.degrees(np.angle(b)):.2f} deg ({phase:+.3f})")
+    assert abs(mag) < 1e-2 and abs(phase) < 1.0

@@ -92,6 +92,8 @@ class Grid(_Model):
     dz0: float = Field(0.02, gt=0.0)
     z_far: float = Field(10.0, gt=0.0)
     stretch_z: float = Field(1.15, ge=1.0, le=1.5)
+    tip_blend: float | None = Field(None, gt=0.0, description="length over which the sheared mapping blends to "
+                                    "constants beyond each tip (root chords); default max(tip chord, 0.3 block span)")
 
 
 FaceName = Literal["xmin", "xmax", "ymin", "ymax", "zmin", "zmax"]
