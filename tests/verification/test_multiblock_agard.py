@@ -36,8 +36,9 @@ PITCH = dict(kind="forced", steady=dict(max_iter=3000),
              steps_per_cycle=48, cycles=3, max_inner=6)
 
 
-def _single(mach, run=None):
-    return Case.model_validate(dict(name="single", flow=dict(mach=mach, alpha_deg=1.0), geometry=WING,
+def _single(mach, run=None, coefficients="nasa_ames"):
+    return Case.model_validate(dict(name="single", flow=dict(mach=mach, alpha_deg=1.0, coefficients=coefficients),
+                                    geometry=WING,
                                     grid=dict(GRID, tip_blend=TIP_BLEND),
                                     run=run or dict(steady=dict(max_iter=3000))))
 
@@ -60,17 +61,21 @@ def _split_case(mach, z_i, sweep_upper, run=None):
                                     run=run or dict(steady=dict(max_iter=3000))))
 
 
-def _crossing_case(mach, z_i, run=None):
+def _crossing_case(mach, z_i, run=None, coefficients="nasa_ames", upper_grid=None):
     """The full-span wing (left and right AGARD wings) below an empty vertical block, as the tail's
     horizontal and vertical blocks. The full-span grid's right half is the half-span grid (the same
     span faces, half the outboard extension in block spans, the same tip blend)."""
     lower = dict(name="lower", surfaces=[dict(name="wing_left", **WING, n_span=8, side="left"),
                                          dict(name="wing", **WING, n_span=8)],
                  grid=dict(GRID, y_outboard=0.5 * GRID["y_outboard"], tip_blend=TIP_BLEND), faces=dict(ymin="farfield"))
+    # the vertical block's grid: uniform over the wing's whole x range (root leading edge to tip
+    # trailing edge, 1.17 m) and, upward from the interface, cells as high as the lower block's top ones
     upper = dict(name="upper", orientation="vertical", origin=[0.0, 0.0, z_i],
-                 mapping=dict(name="fin_grid", planform=dict(root_chord=C_R, tip_chord=C_R, semispan=0.762)),
-                 grid=dict(GRID, cluster_le=0.4, y_outboard=3.0))
-    return Case.model_validate(dict(name="crossing", flow=dict(mach=mach, alpha_deg=1.0), blocks=[lower, upper],
+                 mapping=dict(name="fin_grid", planform=dict(root_chord=1.2, tip_chord=1.2, semispan=0.4)),
+                 grid=dict(GRID, n_chord=32, cluster_le=0.0, cluster_te=0.0, n_span=10, cluster_tip=0.0,
+                           y_outboard=6.0, **(upper_grid or {})))
+    return Case.model_validate(dict(name="crossing", flow=dict(mach=mach, alpha_deg=1.0, coefficients=coefficients),
+                                    blocks=[lower, upper],
                                     interfaces=[dict(faces=["lower.zmax", "upper.ymin"])],
                                     run=run or dict(steady=dict(max_iter=3000))))
 
@@ -128,7 +133,7 @@ def test_pitching_wing_first_harmonic_lift_m09(layout):
     issue's bounds: 1 % in magnitude, 1 deg in phase)."""
     z_i = _interface_height(0.9)
     single = execute(prepare(_single(0.9, run=PITCH)))
-    multi = execute(prepare((_split_case if layout == "split" else _crossing_case)(0.9, z_i, run=PITCH)))
+    multi = execute(prepare(_split_case(0.9, z_i, 40.0, run=PITCH) if layout == "split" else _crossing_case(0.9, z_i, run=PITCH)))
     assert single.error is None and multi.error is None
     a, b = single.forced.harmonics["CL"], multi.forced.harmonics["CL"]
     mag, phase = abs(b) / abs(a) - 1.0, np.degrees(np.angle(b / a))

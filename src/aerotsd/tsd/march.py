@@ -62,10 +62,20 @@ def _grid_extremes(solver) -> tuple[float, float]:
     return min(float(np.min(np.abs(g.dz))) for g in grids), max(float(np.max(g.J_n)) for g in grids)
 
 
+# Largest pseudo step s = J tau with interface faces: a ghost plane given from outside acts on
+# the block as a Dirichlet plane, lagged one iteration. On the tail at M = 0.9 (coarse grid,
+# 900 iterations) the residual fell by 2.5e4 with s_max = 10, 1.4e4 with 25, 7e2 with 50, and
+# stalled at the horizontal block's outflow face next to the tip wakes with 80 and more; a single
+# block with a fixed ghost plane 0.15 c above the wing diverges with the default s_max.
+S_MAX_INTERFACE = 10.0
+
+
 def steady_dt_cycle(solver: BlockSolver, c: SteadyControls) -> np.ndarray:
     dz_min, j_max = _grid_extremes(solver)
     s_min = c.s_min if c.s_min is not None else (0.5 * dz_min) ** 2
     s_max = c.s_max if c.s_max is not None else float(np.clip(1000.0 * solver.c.mach**2, 10.0, 400.0))
+    if c.s_max is None and getattr(solver, "interfaces", None):
+        s_max = min(s_max, S_MAX_INTERFACE)
     s = np.geomspace(s_min, s_max, c.cycle)
     return np.sqrt(s * solver.c.A / j_max)
 
