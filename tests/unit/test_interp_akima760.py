@@ -78,3 +78,19 @@ def test_function_equals_operator_and_keeps_shape():
     np.testing.assert_array_equal(out, akima760(xd, yd, zd, gx, gy))
     # the geometry is reused: a second data set through the same operator
     np.testing.assert_array_equal(op(2.0 * zd), 2.0 * out)  # positively homogeneous, exactly
+
+
+def test_call_estimates_only_the_used_nodes_and_is_unchanged():
+    """A call estimates derivatives only at the corners of the targets' cells (``used``); the
+    result is bit-identical to applying the evaluation matrix to the estimates at every node
+    (each node's estimates depend on the data alone, and the matrix has no entry elsewhere).
+    Targets in a corner of a 30 x 25 grid and beyond its side, so most nodes are unused."""
+    xd, yd, zd = _grid(30, 25, seed=4)
+    rng = np.random.default_rng(5)
+    xt = rng.uniform(xd[0] - 1.0, xd[8], 300)
+    yt = rng.uniform(yd[3], yd[10], 300)
+    op = Akima760Operator(xd, yd, xt, yt)
+    assert 0 < op.used.size < 0.3 * zd.size
+    zx, zy, zxy = op.derivatives(zd)
+    full = op.evaluation @ np.concatenate((zd.ravel(), zx.ravel(), zy.ravel(), zxy.ravel()))
+    np.testing.assert_array_equal(op(zd), full)

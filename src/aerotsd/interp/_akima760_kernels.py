@@ -101,8 +101,10 @@ def _column_stencil_sums(ze, ny, yidx, yoff, yg, sums):
 
 
 @numba.njit(parallel=True, cache=True, error_model="numpy")
-def rg_pdrv(ze, nx, ny, xidx, xoff, xg, yidx, yoff, yg, zx, zy, zxy):
-    """Estimates ``zx, zy, zxy[nx, ny]`` at the real grid nodes (akima.md 2.3(a), RGPD3P).
+def rg_pdrv(ze, nx, ny, nodes, xidx, xoff, xg, yidx, yoff, yg, zx, zy, zxy):
+    """Estimates ``zx, zy, zxy[nx, ny]`` at the real grid nodes listed in ``nodes[m]`` (flat
+    C-order indices i ny + j; other entries of the outputs are not written), akima.md 2.3(a),
+    RGPD3P. A node's estimates depend only on the data, not on which other nodes are listed.
 
     For zxy each of the 16 (x-stencil, y-stencil) combinations needs sums over its 3 x 3 inner
     points.  They are assembled from the column-stencil sums of each row (computed once per
@@ -111,7 +113,7 @@ def rg_pdrv(ze, nx, ny, xidx, xoff, xg, yidx, yoff, yg, zx, zy, zxy):
     """
     sums = np.empty((ze.shape[0], ny, 4, 4))
     _column_stencil_sums(ze, ny, yidx, yoff, yg, sums)
-    nn = nx * ny
+    nn = nodes.size
     nb = min(nn, _BLOCKS)
     for blk in numba.prange(nb):
         pe = np.empty(16)
@@ -124,7 +126,8 @@ def rg_pdrv(ze, nx, ny, xidx, xoff, xg, yidx, yoff, yg, zx, zy, zxy):
         bx = np.empty(4)
         ay = np.empty(4)
         by = np.empty(4)
-        for node in range(blk * nn // nb, (blk + 1) * nn // nb):
+        for m in range(blk * nn // nb, (blk + 1) * nn // nb):
+            node = nodes[m]
             i = node // ny
             j = node - i * ny
             z00 = ze[i, j]

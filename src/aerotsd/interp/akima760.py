@@ -13,7 +13,8 @@ Implemented from the mathematics (akima.md section 2.3 and Akima 1996), not from
 Because the weights depend on z, the method is not one matrix (akima.md section 2.5), but all of
 the geometry is fixed: :class:`Akima760Operator` precomputes the stencils, the Lagrange
 coefficients and the per-target Hermite weights (a sparse matrix on z, zx, zy, zxy), and each
-call only estimates the derivatives (one numba kernel) and applies that matrix.
+call only estimates the derivatives (one numba kernel), at the nodes the targets' cells use,
+and applies that matrix.
 
 Grids with fewer than four lines in a direction are supplemented with virtual lines at the same
 spacing as the last interval, their values from the polynomial through the real ones
@@ -149,6 +150,10 @@ class Akima760Operator:
         self.evaluation = sp.csr_matrix((vals.ravel(), (rows, cols.ravel())), shape=(m, 4 * nn))
         self.evaluation.sum_duplicates()
         self.evaluation.eliminate_zeros()
+        # nodes whose derivatives some target uses (corners of the targets' cells): a call
+        # estimates only these; the others have no entry in ``evaluation``
+        self.used = np.unique(self.evaluation.indices[self.evaluation.indices >= nn] % nn).astype(np.int64)
+        self._all = np.arange(nn, dtype=np.int64)
 
     @property
     def grid_shape(self) -> tuple[int, int]:
@@ -179,21 +184,22 @@ class Akima760Operator:
     def derivatives(self, zd) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Akima's estimates ``(zx, zy, zxy)``, each of shape (nx, ny), at the grid nodes."""
         z = self._check_zd(zd)
-        return self._derivatives(z)
+        return self._derivatives(z, self._all)
 
-    def _derivatives(self, z):
+    def _derivatives(self, z, nodes):
+        """Estimates at the flat node indices ``nodes`` (zero elsewhere)."""
         nx, ny = self.grid_shape
         ze = self._extended(z)
-        zx = np.empty((nx, ny))
-        zy = np.empty((nx, ny))
-        zxy = np.empty((nx, ny))
+        zx = np.zeros((nx, ny))
+        zy = np.zeros((nx, ny))
+        zxy = np.zeros((nx, ny))
         ax, ay = self.x_axis, self.y_axis
-        rg_pdrv(ze, nx, ny, ax.idx, ax.off, ax.g, ay.idx, ay.off, ay.g, zx, zy, zxy)
+        rg_pdrv(ze, nx, ny, nodes, ax.idx, ax.off, ax.g, ay.idx, ay.off, ay.g, zx, zy, zxy)
         return zx, zy, zxy
 
     def __call__(self, zd) -> np.ndarray:
         z = self._check_zd(zd)
-        zx, zy, zxy = self._derivatives(z)
+        zx, zy, zxy = self._derivatives(z, self.used)
         stacked = np.concatenate((z.ravel(), zx.ravel(), zy.ravel(), zxy.ravel()))
         return (self.evaluation @ stacked).reshape(self.shape)
 
