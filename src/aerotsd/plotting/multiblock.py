@@ -43,29 +43,57 @@ def _inplane(p, itf):
     return p[..., a], p[..., b]
 
 
-def plot_interface_potentials(res, path: Path) -> Path:
-    """Fig. 9: for each direction, the donor's potential on its interface nodes beside the
-    interpolated ghost plane of the receiver (same colour scale)."""
-    n = len(res.interfaces)
-    fig, axes = plt.subplots(n, 2, figsize=(11, 4.2 * n), squeeze=False)
-    for r, itf in enumerate(res.interfaces):
-        ud, vd = _inplane(face_plane(itf.donor, itf.donor_face), itf)
-        zd = face_values(itf.donor, itf.donor_face)
+def interface_potential_panels(res, exact=None) -> list[dict]:
+    """The data of Fig. 9, one dict per interface direction: the donor's interface nodes
+    ``ud, vd`` and potential ``zd``; the receiver's ghost-plane points ``ur, vr`` and ghost values
+    ``zr`` (NaN where the donor does not cover them). With ``exact`` (a function of global
+    coordinates [..., 3]), also ``err``, the ghost values minus ``exact`` at the ghost points
+    divided by the range of ``zd``, and its maximum ``max_err`` over the covered points."""
+    out = []
+    for itf in res.interfaces:
+        pd = face_plane(itf.donor, itf.donor_face)
+        ud, vd = _inplane(pd, itf)
+        zd = np.array(face_values(itf.donor, itf.donor_face))
         ur, vr = itf.points
         zr = np.where(itf.transfer.mask, itf.receiver.ghost[itf.face], np.nan)
-        lo, hi = np.nanmin(zd), np.nanmax(zd)
+        d = dict(title_d=f"{itf.donor.name}.{itf.donor_face}: interface nodes",
+                 title_r=f"{itf.receiver.name}.{itf.face}: ghost plane ({itf.method})",
+                 ud=ud, vd=vd, zd=zd, ur=ur, vr=vr, zr=zr)
+        if exact is not None:
+            d["err"] = (zr - exact(face_plane(itf.receiver, itf.face, ghost=True))) / max(np.ptp(zd), 1e-300)
+            d["max_err"] = float(np.nanmax(np.abs(d["err"])))
+        out.append(d)
+    return out
+
+
+def plot_interface_potentials(res, path: Path, exact=None) -> Path:
+    """Fig. 9: for each direction, the donor's potential on its interface nodes beside the
+    interpolated ghost plane of the receiver (same colour scale); with ``exact`` (a function of
+    global coordinates, e.g. an analytic field sampled on the donor planes) a third panel shows
+    the ghost plane's error against it, relative to the donor's range."""
+    panels = interface_potential_panels(res, exact)
+    n, ncol = len(panels), 2 if exact is None else 3
+    fig, axes = plt.subplots(n, ncol, figsize=(5.5 * ncol, 4.2 * n), squeeze=False)
+    for r, d in enumerate(panels):
+        lo, hi = np.nanmin(d["zd"]), np.nanmax(d["zd"])
         levels = np.linspace(lo, hi, 25) if hi > lo else 25
-        for c, (u, v, z, t) in enumerate(((ud, vd, zd, f"{itf.donor.name}.{itf.donor_face}: interface nodes"),
-                                          (ur, vr, zr, f"{itf.receiver.name}.{itf.face}: ghost plane ({itf.method})"))):
+        for c, (u, v, z, t) in enumerate(((d["ud"], d["vd"], d["zd"], d["title_d"]),
+                                          (d["ur"], d["vr"], d["zr"], d["title_r"]))):
             ax = axes[r][c]
             cs = ax.contourf(u, v, z, levels=levels, cmap="viridis")
             ax.set_title(t)
+        fig.colorbar(cs, ax=axes[r][:2].tolist(), label="phi / (U c_r)")
+        if exact is not None:
+            ax = axes[r][2]
+            es = ax.contourf(d["ur"], d["vr"], d["err"], levels=21, cmap="RdBu_r")
+            ax.set_title(f"(ghost - exact) / range, max {d['max_err']:.1e}")
+            fig.colorbar(es, ax=ax)
+        for ax in axes[r]:
             ax.set_xlim(-1.5, 3.0)
             ax.set_ylim(-2.0, 2.0)
             ax.set_aspect("equal")
             ax.set_xlabel("x / c_r")
             ax.set_ylabel("y / c_r")
-        fig.colorbar(cs, ax=axes[r].tolist(), label="phi / (U c_r)")
     fig.savefig(path, dpi=120)
     plt.close(fig)
     return path
