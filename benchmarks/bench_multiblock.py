@@ -1,9 +1,13 @@
 """Multiblock benchmark: the ghost-plane exchange against an AF iteration of the tail (issue 10).
 
 Builds examples/tail/steady_M090.yaml (two blocks, the default grid), takes a few warm-up
-iterations, then times ``n`` steady AF iterations of each block and ``n`` exchanges (both
-interfaces: 760 into the horizontal block, 526 into the vertical one) separately. Prints JSON.
-Run on an idle machine (numba threads spin).
+iterations, then times, per call: one multiblock AF iteration (``BlockSet.iterate``: both
+exchanges, then one AF iteration per block), the AF iterations of the blocks alone, and each
+interface's exchange separately (760 into the horizontal block, 526 into the vertical one).
+Each is timed ``repeats`` times over ``n`` calls, interleaved, and the fastest repeat is kept
+(the least disturbed by other load). Prints JSON with the times and the exchange fractions of
+a multiblock iteration (issue 10's performance target: under 10 %). Run on an idle machine;
+the thread count is numba's (set NUMBA_NUM_THREADS).
 """
 
 import json
@@ -20,9 +24,17 @@ from aerotsd.run import prepare
 from aerotsd.tsd.coefficients import TIME_SCHEMES
 
 ROOT = Path(__file__).resolve().parents[1]
+DT = 0.05
 
 
-def main(n: int = 20) -> dict:
+def _per_call(f, n: int) -> float:
+    t0 = time.perf_counter()
+    for _ in range(n):
+        f()
+    return (time.perf_counter() - t0) / n
+
+
+def main(n: int = 10, repeats: int = 5) -> dict:
     case, base = load_case(ROOT / "examples" / "tail" / "steady_M090.yaml")
     t0 = time.perf_counter()
     res = prepare(case, base)
@@ -30,28 +42,39 @@ def main(n: int = 20) -> dict:
     bs = res.solver
     bs.set_surface_bc(*res.conditions.evaluate())
     sch = TIME_SCHEMES[1]
-    for _ in range(3):
-        bs.iterate(0.05, sch, steady=True)
-    t0 = time.perf_counter()
-    for _ in range(n):
-        bs.exchange()
-    t_ex = (time.perf_counter() - t0) / n
-    per_itf = {}
-    for itf in res.interfaces:
-        t0 = time.perf_counter()
-        for _ in range(n):
-            itf.exchange()
-        per_itf[f"{itf.receiver.name}.{itf.face} ({itf.method})"] = (time.perf_counter() - t0) / n
-    t0 = time.perf_counter()
-    for _ in range(n):
+    for _ in range(3):                       # compile / load every kernel, leave the start state
+        bs.iterate(DT, sch, steady=True)
+
+    def af_blocks():
         for b in bs.blocks:
-            b.iterate(0.05, sch, steady=True)
-    t_af = (time.perf_counter() - t0) / n
-    return dict(benchmark="multiblock exchange vs AF iteration (tail, default grid)",
-                nodes={b.name: b.grid.n_nodes for b in bs.blocks}, prepare_s=t_prep,
-                exchange_s=t_ex, exchange_by_interface_s=per_itf, af_iteration_s=t_af,
-                exchange_fraction=t_ex / (t_ex + t_af), threads=numba.get_num_threads(),
-                machine=dict(cpus=os.cpu_count(), python=sys.version.split()[0], platform=platform.platform()))
+            b.iterate(DT, sch, steady=True)
+
+    jobs = {"multiblock_iteration": lambda: bs.iterate(DT, sch, steady=True), "af_blocks": af_blocks}
+    names = {}
+    for itf in res.interfaces:
+        key = f"{itf.receiver.name}.{itf.face} <- {itf.donor.name}.{itf.donor_face} ({itf.method})"
+        names[key] = itf.method
+        jobs[key] = itf.exchange
+    best = {k: float("inf") for k in jobs}
+    for _ in range(repeats):
+        for k, f in jobs.items():
+            best[k] = min(best[k], _per_call(f, n))
+    t_it = best.pop("multiblock_iteration")
+    t_af = best.pop("af_blocks")
+    t_ex = sum(best.values())
+    return dict(
+        benchmark="multiblock exchange vs AF iteration (tail, default grid)",
+        nodes={b.name: b.grid.n_nodes for b in bs.blocks},
+        interface_points={f"{i.receiver.name}.{i.face}": int(i.transfer.mask.sum()) for i in res.interfaces},
+        prepare_s=t_prep,
+        multiblock_iteration_s=t_it,
+        af_blocks_s=t_af,
+        exchange_s=best,
+        exchange_total_s=t_ex,
+        exchange_fraction_of_iteration={**{names[k]: v / t_it for k, v in best.items()}, "total": t_ex / t_it},
+        calls_per_repeat=n, repeats=repeats, threads=numba.get_num_threads(),
+        machine=dict(cpus=os.cpu_count(), load_average=os.getloadavg(), python=sys.version.split()[0],
+                     platform=platform.platform()))
 
 
 if __name__ == "__main__":
