@@ -5,8 +5,9 @@ iterations, then times, per call: one multiblock AF iteration (``BlockSet.iterat
 exchanges, then one AF iteration per block), the AF iterations of the blocks alone, and each
 interface's exchange separately (760 into the horizontal block, 526 into the vertical one).
 Each is timed ``repeats`` times over ``n`` calls, interleaved, and the fastest repeat is kept
-(the least disturbed by other load). Prints JSON with the times and the exchange fractions of
-a multiblock iteration (issue 10's performance target: under 10 %). Run on an idle machine;
+(the least disturbed by other load), in wall-clock and in process CPU time. Prints JSON with the
+times and the exchange fractions of a multiblock iteration (issue 10's performance target:
+under 10 %). Run on an idle machine;
 the thread count is numba's (set NUMBA_NUM_THREADS).
 """
 
@@ -27,11 +28,13 @@ ROOT = Path(__file__).resolve().parents[1]
 DT = 0.05
 
 
-def _per_call(f, n: int) -> float:
-    t0 = time.perf_counter()
+def _per_call(f, n: int) -> tuple[float, float]:
+    """Wall-clock and process CPU seconds per call (CPU time is not inflated by preemption on a
+    loaded machine; with several threads it sums them)."""
+    t0, c0 = time.perf_counter(), time.process_time()
     for _ in range(n):
         f()
-    return (time.perf_counter() - t0) / n
+    return (time.perf_counter() - t0) / n, (time.process_time() - c0) / n
 
 
 def main(n: int = 10, repeats: int = 5) -> dict:
@@ -56,22 +59,26 @@ def main(n: int = 10, repeats: int = 5) -> dict:
         names[key] = itf.method
         jobs[key] = itf.exchange
     best = {k: float("inf") for k in jobs}
+    cpu = dict(best)
     for _ in range(repeats):
         for k, f in jobs.items():
-            best[k] = min(best[k], _per_call(f, n))
-    t_it = best.pop("multiblock_iteration")
-    t_af = best.pop("af_blocks")
-    t_ex = sum(best.values())
+            w, c = _per_call(f, n)
+            best[k], cpu[k] = min(best[k], w), min(cpu[k], c)
+
+    def summary(t):
+        t = dict(t)
+        t_it, t_af = t.pop("multiblock_iteration"), t.pop("af_blocks")
+        t_ex = sum(t.values())
+        return dict(multiblock_iteration_s=t_it, af_blocks_s=t_af, exchange_s=t, exchange_total_s=t_ex,
+                    exchange_fraction_of_iteration={**{names[k]: v / t_it for k, v in t.items()}, "total": t_ex / t_it})
+
     return dict(
         benchmark="multiblock exchange vs AF iteration (tail, default grid)",
         nodes={b.name: b.grid.n_nodes for b in bs.blocks},
         interface_points={f"{i.receiver.name}.{i.face}": int(i.transfer.mask.sum()) for i in res.interfaces},
         prepare_s=t_prep,
-        multiblock_iteration_s=t_it,
-        af_blocks_s=t_af,
-        exchange_s=best,
-        exchange_total_s=t_ex,
-        exchange_fraction_of_iteration={**{names[k]: v / t_it for k, v in best.items()}, "total": t_ex / t_it},
+        **summary(best),
+        cpu=summary(cpu),
         calls_per_repeat=n, repeats=repeats, threads=numba.get_num_threads(),
         machine=dict(cpus=os.cpu_count(), load_average=os.getloadavg(), python=sys.version.split()[0],
                      platform=platform.platform()))
