@@ -33,9 +33,11 @@ to the power 1 / r; r = 0.71, 1, 1.41, and 2 outside the test):
   8.5e-7 for 760): the receivers' index coordinates are the inverse of the bilinear cell map,
   while the donor's nodes lie on the smooth (geometrically stretched, sheared) map of the
   indices, so each receiver is placed up to ~(r_stretch - 1) / 8 of a cell off, an O(h^2) error
-  that no interpolation order removes. With the receivers' index coordinates from cubic splines
-  of the node positions instead (same 526 operator), the error drops to 2.9e-4 (L = 1) and
-  2.2e-4 (L = 4); the remainder comes from the kinks of the shear at the planform's breaks.
+  that no interpolation order removes. With the receivers' index coordinates from the local
+  cubic inverse of the node positions instead (``smooth_index_coordinates``, same 526 operator)
+  the error drops to 3.2e-4 (L = 1) and 2.4e-4 (L = 4), the median from 1.6e-4 to 1.3e-5; the
+  remainder comes from the kinks of the index-to-position map (leading-edge spacing, planform
+  breaks), still above 1e-4.
 
 Tolerances: 1.5x the measured values (the grid is the case's own, so its details may shift with
 the case), the observed orders with a margin of about 0.5 below the measured ones; acceptance 6's
@@ -50,7 +52,8 @@ import pytest
 import yaml
 
 from aerotsd.io.case import Case
-from aerotsd.multiblock.interface import face_plane, face_values
+from aerotsd.interp import Akima526Operator
+from aerotsd.multiblock.interface import face_plane, face_values, index_coordinates, smooth_index_coordinates
 from aerotsd.plotting.multiblock import interface_potential_panels, plot_interface_potentials
 from aerotsd.run import prepare
 
@@ -161,3 +164,48 @@ def test_fig9_panels_and_plot_on_the_analytic_field(grids, tmp_path):
         assert d["max_err"] == pytest.approx(transfer_error(itf, phi), rel=1e-12)
     path = plot_interface_potentials(Res, tmp_path / "fig9.png", exact=phi)
     assert path.stat().st_size > 10_000
+
+
+def test_smooth_index_coordinates_invert_a_cubic_map_exactly():
+    """On a plane whose node positions are cubic in each index (stretched in I and J, sheared
+    with J), the cubic inverse recovers the fractional indices of random points to round-off
+    (1e-10 cells: Newton on cubics), the bilinear inverse only to O(stretching) (> 1e-3 here)."""
+    rng = np.random.default_rng(7)
+    n1, n2 = 14, 11
+
+    def xy(i, j):
+        return i + 0.02 * i * i - 4e-4 * i ** 3 + 0.4 * j + 0.01 * j * j, j + 0.03 * j * j - 1e-3 * j ** 3
+
+    I, J = np.meshgrid(np.arange(n1, dtype=float), np.arange(n2, dtype=float), indexing="ij")
+    ud, vd = xy(I, J)
+    vd = np.broadcast_to(vd[:1, :], vd.shape)               # v depends on j only
+    iq, jq = rng.uniform(0, n1 - 1, 200), rng.uniform(0, n2 - 1, 200)
+    uq, vq = xy(iq, jq)
+    si, sj = smooth_index_coordinates(ud, vd, uq, vq)
+    assert np.abs(si - iq).max() < 1e-10 and np.abs(sj - jq).max() < 1e-10
+    bi, bj = index_coordinates(ud, vd, uq, vq)
+    assert max(np.abs(bi - iq).max(), np.abs(bj - jq).max()) > 1e-3
+
+
+def test_526_with_smooth_index_coordinates_on_the_tail(grids):
+    """The same 526 operator (donor index coordinates, ncp = 4) with the receivers placed by the
+    cubic inverse: 3.2e-4 of the range at L = 1 c_r, 2.4e-4 at L = 4 c_r (against 3.05e-3 and
+    1.9e-3 with the bilinear inverse); the weights stay bounded (max row sum of |W| 1.65, as
+    before). Remaining error: the kinks of the index-to-position map (the chordwise spacing at
+    the leading edges, the planform breaks at the fuselage plate), largest at the junction of
+    the plate and the left tail's leading edge."""
+    itf = _by_method(grids[1.0])["akima526-index"]
+    pd, pr = face_plane(itf.donor, itf.donor_face), face_plane(itf.receiver, itf.face, ghost=True)
+    m = itf.transfer.mask
+    I, J = np.meshgrid(np.arange(pd.shape[0], dtype=float), np.arange(pd.shape[1], dtype=float), indexing="ij")
+    ops = {}
+    for name, inverse in (("cubic", smooth_index_coordinates), ("bilinear", index_coordinates)):
+        iq, jq = inverse(pd[..., 0], pd[..., 1], pr[..., 0][m], pr[..., 1][m])
+        ops[name] = Akima526Operator(I.ravel(), J.ravel(), iq, jq, ncp=4)
+    assert np.abs(ops["cubic"].matrix).sum(axis=1).max() < 2.0
+    for L, tol in ((1.0, 4.8e-4), (4.0, 3.6e-4)):
+        phi = lifting_element(L)
+        zd, exact = phi(pd), phi(pr)[m]
+        e = {k: np.abs(op(zd.ravel()) - exact).max() / np.ptp(zd) for k, op in ops.items()}
+        print(f"526, L = {L}: cubic inverse {e['cubic']:.2e}, bilinear {e['bilinear']:.2e}")
+        assert e["cubic"] <= tol and e["cubic"] < 0.2 * e["bilinear"]

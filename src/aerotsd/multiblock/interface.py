@@ -61,6 +61,52 @@ def index_coordinates(ud, vd, uq, vq):
     return i + s, j + t
 
 
+# monomial coefficients of the cubic through (0, y0), (1, y1), (2, y2), (3, y3): c = _V4INV @ y
+_V4INV = np.linalg.inv(np.vander(np.arange(4.0), 4, increasing=True))
+
+
+def _invert_cubic4(y: np.ndarray, target: np.ndarray, s: np.ndarray, iterations: int = 12) -> np.ndarray:
+    """s in [0, 3] with p(s) = target, p the cubic through (k, y[:, k]), k = 0..3 (increasing
+    data); Newton from ``s``, kept inside the window."""
+    c = y @ _V4INV.T
+    for _ in range(iterations):
+        p = c[:, 0] + s * (c[:, 1] + s * (c[:, 2] + s * c[:, 3]))
+        dp = c[:, 1] + s * (2.0 * c[:, 2] + 3.0 * s * c[:, 3])
+        s = np.clip(s - (p - target) / np.where(dp > 0, dp, np.inf), 0.0, 3.0)
+    return s
+
+
+def smooth_index_coordinates(ud, vd, uq, vq):
+    """Fractional donor indices (I, J) of points (uq, vq) for a plane as in
+    :func:`index_coordinates`, from the local cubic through four nodes of the index-to-position
+    map in each direction instead of the bilinear cell map.
+
+    The donor's nodes lie on a smooth (stretched, sheared) map of the indices, while the
+    bilinear inverse treats it as piecewise linear: on a plane stretched by a ratio r per cell
+    it places a point up to about (r - 1) / 8 of a cell off, an O(h^2) error in the data
+    interpolated in index coordinates whatever the interpolation's order. The cubic inverse is
+    exact for maps cubic in the indices (error O(h^4) on smooth ones). Planes with fewer than
+    four nodes in a direction keep the bilinear inverse.
+    """
+    ud, vd = np.asarray(ud, float), np.asarray(vd, float)
+    uq, vq = np.asarray(uq, float), np.asarray(vq, float)
+    i0, j0 = index_coordinates(ud, vd, uq, vq)
+    n1, n2 = ud.shape
+    if n1 < 4 or n2 < 4 or uq.size == 0:
+        return i0, j0
+    w = np.clip(np.floor(j0).astype(int) - 1, 0, n2 - 4)            # 4-column window of each point
+    cols = w[:, None] + np.arange(4)
+    t = _invert_cubic4(vd[0][cols], vq, j0 - w)
+    lag = np.stack([t ** 0, t, t * t, t ** 3], axis=1) @ _V4INV        # [m, 4] Lagrange weights at t
+    row = np.einsum("mk,imk->mi", lag, ud[:, cols])                    # [m, n1] u along I at J = w + t
+    if np.any(np.diff(row, axis=1) <= 0):
+        return i0, j0
+    ic = np.clip(np.floor(i0).astype(int) - 1, 0, n1 - 4)
+    r = np.arange(uq.size)
+    s = _invert_cubic4(row[r[:, None], ic[:, None] + np.arange(4)], uq, i0 - ic)
+    return ic + s, w + t
+
+
 def _ring(u: np.ndarray, v: np.ndarray, m: int) -> np.ndarray:
     """Closed outline [n, 2] of a structured node plane (u, v)[n1, n2] shrunk by m index rows."""
     u, v = u[m:u.shape[0] - m, m:u.shape[1] - m], v[m:v.shape[0] - m, m:v.shape[1] - m]
