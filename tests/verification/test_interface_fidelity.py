@@ -11,7 +11,8 @@ line of z-doublets trailing downstream from (x0, y0, z0),
     phi = L (z - z0) / ((y - y0)^2 + (z - z0)^2) (1 + (x - x0) / r),   r = |x - x0|,
 
 the leading term of any lifting surface's potential beyond its span (a harmonic field with the
-wake's step from 0 upstream to 2 L / d downstream). The element sits at the left horizontal
+wake's step from 0 upstream to 2 L (z - z0) / d^2 downstream, d the distance from the
+trailing line). The element sits at the left horizontal
 tail's mid-semispan (x0, y0) = (0.75, -0.75) c_r, a depth L below the interface plane z = 0.15,
 so on the plane the field varies on the length scale L: L = 1 c_r is the chord scale, the
 scale of the potential a tail induces at a chord's distance. It is sampled on the donor plane's
@@ -24,13 +25,12 @@ to the power 1 / r; r = 0.71, 1, 1.41, and 2 outside the test):
 
 - 760, L = 1 c_r: 3.1e-3, 8.1e-4, 3.3e-4, 1.1e-4 (observed order 3.2 between r = 0.71 and
   1.41, 3.1 from 1.41 to 2: the bicubic Hermite patch on Akima's third-order derivative
-  estimates); L = 4 c_r: 8.4e-5 on the default grid. The
-  largest errors lie where the vertical block's spacing across the fin plane has grown to about
+  estimates); L = 4 c_r: 8.4e-5 on the default grid. The largest errors lie where the vertical block's spacing across the fin plane has grown to about
   0.3 c_r (|y| ~ 1.5, beyond the horizontal tails' mid-span): 1e-4 of the range needs the field
   to vary on about 4 c_r there, h / L <= 0.08.
 - 526, L = 1 c_r: 5.4e-3, 3.1e-3, 1.7e-3, 6.1e-4 (observed order 1.7, then 2.9); L = 4 c_r:
-  1.9e-3 on the default grid (5.4e-4 at r = 2), so 1e-4 is not reached at any field scale. The error is spread over the whole plane (median 1.6e-4 against
-  8.5e-7 for 760): the receivers' index coordinates are the inverse of the bilinear cell map,
+  1.9e-3 on the default grid (5.4e-4 at r = 2), so 1e-4 is not reached at any field scale.
+  The error is spread over the whole plane (median 1.6e-4 against 8.5e-7 for 760): the receivers' index coordinates are the inverse of the bilinear cell map,
   while the donor's nodes lie on the smooth (geometrically stretched, sheared) map of the
   indices, so each receiver is placed up to ~(r_stretch - 1) / 8 of a cell off, an O(h^2) error
   that no interpolation order removes. With the receivers' index coordinates from the local
@@ -41,7 +41,7 @@ to the power 1 / r; r = 0.71, 1, 1.41, and 2 outside the test):
 
 Tolerances: 1.5x the measured values (the grid is the case's own, so its details may shift with
 the case), the observed orders with a margin of about 0.5 below the measured ones; acceptance 6's
-1e-4 of the range is asserted where it holds (760 at L = 4 c_r) and marked as an expected failure
+1e-4 of the range is asserted where it holds (760 at L = 4 c_r, measured 8.4e-5) and marked as an expected failure
 (strict) for 526, so that a fix of the 526 set-up shows.
 """
 
