@@ -25,24 +25,27 @@ to the power 1 / r; r = 0.71, 1, 1.41, and 2 outside the test):
 
 - 760, L = 1 c_r: 3.1e-3, 8.1e-4, 3.3e-4, 1.1e-4 (observed order 3.2 between r = 0.71 and
   1.41, 3.1 from 1.41 to 2: the bicubic Hermite patch on Akima's third-order derivative
-  estimates); L = 4 c_r: 8.4e-5 on the default grid. The largest errors lie where the vertical block's spacing across the fin plane has grown to about
-  0.3 c_r (|y| ~ 1.5, beyond the horizontal tails' mid-span): 1e-4 of the range needs the field
-  to vary on about 4 c_r there, h / L <= 0.08.
+  estimates); L = 4 c_r: 8.4e-5 on the default grid. The largest errors lie where the
+  vertical block's spacing across the fin plane has grown to about 0.3 c_r (|y| ~ 1.5, beyond
+  the horizontal tails' mid-span): 1e-4 of the range needs the field to vary on about 4 c_r
+  there, h / L <= 0.08.
 - 526, L = 1 c_r: 5.4e-3, 3.1e-3, 1.7e-3, 6.1e-4 (observed order 1.7, then 2.9); L = 4 c_r:
   1.9e-3 on the default grid (5.4e-4 at r = 2), so 1e-4 is not reached at any field scale.
-  The error is spread over the whole plane (median 1.6e-4 against 8.5e-7 for 760): the receivers' index coordinates are the inverse of the bilinear cell map,
-  while the donor's nodes lie on the smooth (geometrically stretched, sheared) map of the
-  indices, so each receiver is placed up to ~(r_stretch - 1) / 8 of a cell off, an O(h^2) error
-  that no interpolation order removes. With the receivers' index coordinates from the local
-  cubic inverse of the node positions instead (``smooth_index_coordinates``, same 526 operator)
-  the error drops to 3.2e-4 (L = 1) and 2.4e-4 (L = 4), the median from 1.6e-4 to 1.3e-5; the
+  The error is spread over the whole plane (median 1.6e-4 against 8.5e-7 for 760): the
+  receivers' index coordinates are the inverse of the bilinear cell map, while the donor's
+  nodes lie on the smooth (geometrically stretched, sheared) map of the indices, so each
+  receiver is placed up to ~(r_stretch - 1) / 8 of a cell off, an O(h^2) error that no
+  interpolation order removes. With the receivers' index coordinates from the local cubic
+  inverse of the node positions instead (``smooth_index_coordinates``, same 526 operator) the
+  error drops to 3.2e-4 (L = 1) and 2.4e-4 (L = 4), the median from 1.6e-4 to 1.3e-5; the
   remainder comes from the kinks of the index-to-position map (leading-edge spacing, planform
   breaks), still above 1e-4.
 
-Tolerances: 1.5x the measured values (the grid is the case's own, so its details may shift with
-the case), the observed orders with a margin of about 0.5 below the measured ones; acceptance 6's
-1e-4 of the range is asserted where it holds (760 at L = 4 c_r, measured 8.4e-5) and marked as an expected failure
-(strict) for 526, so that a fix of the 526 set-up shows.
+Tolerances: 1.5x the measured values (the grid is the case's own, so its details may shift
+with the case), the observed orders with a margin of about 0.5 below the measured ones;
+acceptance 6's 1e-4 of the range is asserted where it holds (760 at L = 4 c_r, measured
+8.4e-5) and marked as an expected failure (strict) for 526, so that a fix of the 526 set-up
+shows.
 """
 
 from pathlib import Path
@@ -197,7 +200,8 @@ def test_526_with_smooth_index_coordinates_on_the_tail(grids):
     itf = _by_method(grids[1.0])["akima526-index"]
     pd, pr = face_plane(itf.donor, itf.donor_face), face_plane(itf.receiver, itf.face, ghost=True)
     m = itf.transfer.mask
-    I, J = np.meshgrid(np.arange(pd.shape[0], dtype=float), np.arange(pd.shape[1], dtype=float), indexing="ij")
+    n1, n2 = pd.shape[:2]
+    I, J = np.meshgrid(np.arange(n1, dtype=float), np.arange(n2, dtype=float), indexing="ij")
     ops = {}
     for name, inverse in (("cubic", smooth_index_coordinates), ("bilinear", index_coordinates)):
         iq, jq = inverse(pd[..., 0], pd[..., 1], pr[..., 0][m], pr[..., 1][m])
