@@ -25,7 +25,8 @@ from .modal import ModalModel
 
 __all__ = ["F06Modes", "parse_f06", "read_f06_modes"]
 
-_FLOAT = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[EeDd][-+]?\d+)?"
+# Fortran drops the E of a three-digit exponent: MYSTRAN prints 2.650876-152 for 2.650876E-152
+_FLOAT = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[EeDd][-+]?\d+|[-+]\d{3})?"
 _EIG_ROW = re.compile(rf"^\s*(\d+)\s+(\d+)\s+({_FLOAT})\s+({_FLOAT})\s+({_FLOAT})\s+({_FLOAT})\s+({_FLOAT})\s*$")
 _VEC_ROW = re.compile(rf"^\s*(\d+)\s+(\d+|[GSE])\s+({_FLOAT})\s+({_FLOAT})\s+({_FLOAT})\s+({_FLOAT})\s+({_FLOAT})\s+({_FLOAT})\s*$")
 _SPACED_TITLE = re.compile(r"(?:[A-Z] ){4,}[A-Z]")
@@ -58,7 +59,10 @@ class F06Modes:
 
 
 def _f(s: str) -> float:
-    return float(s.replace("D", "E").replace("d", "e"))
+    s = s.replace("D", "E").replace("d", "e")
+    if "E" not in s and "e" not in s and len(s) > 4 and s[-4] in "+-" and s[-3:].isdigit():
+        s = s[:-4] + "E" + s[-4:]
+    return float(s)
 
 
 def parse_f06(path) -> F06Modes:
