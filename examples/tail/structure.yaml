@@ -7,6 +7,7 @@ length_scale: 1.6          # m per case length unit: the horizontal tail's root 
 material: {E: 71.7e9, nu: 0.33, rho: 2810.0}     # aluminium 7075
 thickness_factor: 0.40     # plate thickness = factor x local aerofoil thickness
 minimum_thickness: 0.002   # m, no plate thinner (leading and trailing edges of the biconvex sections)
+orthotropy: {E2_ratio: 0.132, G12_ratio: 0.139}
 n_modes: 29
 parts:
   - {name: ht_left, surface: ht_left, chord: {n: 8}, span: {n: 8}}
@@ -22,14 +23,14 @@ parts:
 merge: [[hfus, vfus], [vfus, fin]]
 beams:   # the fuselage frames and longerons, the tails' root ribs: rectangular aluminium tubes, case
          # length units (width in the part's plane, height along its normal, wall)
-  - {name: keel, part: vfus, edge: root, box: [0.10, 0.10, 0.006]}
-  - {name: fin_root_frame, part: vfus, edge: tip, box: [0.10, 0.10, 0.006]}
-  - {name: vfus_front_frame, part: vfus, edge: le, box: [0.10, 0.10, 0.006]}
-  - {name: vfus_rear_frame, part: vfus, edge: te, box: [0.10, 0.10, 0.006]}
-  - {name: hfus_left_frame, part: hfus, edge: root, box: [0.10, 0.0565, 0.006]}
-  - {name: hfus_right_frame, part: hfus, edge: tip, box: [0.10, 0.0565, 0.006]}
-  - {name: hfus_front_frame, part: hfus, edge: le, box: [0.10, 0.0565, 0.006]}
-  - {name: hfus_rear_frame, part: hfus, edge: te, box: [0.10, 0.0565, 0.006]}
+  - {name: keel, part: vfus, edge: root, box: [0.16, 0.16, 0.006]}
+  - {name: fin_root_frame, part: vfus, edge: tip, box: [0.16, 0.16, 0.006]}
+  - {name: vfus_front_frame, part: vfus, edge: le, box: [0.16, 0.16, 0.006]}
+  - {name: vfus_rear_frame, part: vfus, edge: te, box: [0.16, 0.16, 0.006]}
+  - {name: hfus_left_frame, part: hfus, edge: root, box: [0.16, 0.08, 0.006]}
+  - {name: hfus_right_frame, part: hfus, edge: tip, box: [0.16, 0.08, 0.006]}
+  - {name: hfus_front_frame, part: hfus, edge: le, box: [0.16, 0.08, 0.006]}
+  - {name: hfus_rear_frame, part: hfus, edge: te, box: [0.16, 0.08, 0.006]}
   - {name: ht_left_root_rib, part: ht_left, edge: root, box: [0.04, 0.04, 0.003]}
   - {name: ht_right_root_rib, part: ht_right, edge: root, box: [0.04, 0.04, 0.003]}
 joints:

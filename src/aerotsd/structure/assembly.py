@@ -77,6 +77,13 @@ class Material(_M):
     rho: float = Field(gt=0.0, description="density, kg/m^3")
 
 
+class Orthotropy(_M):
+    """Equivalent-plate orthotropy of the lifting surfaces: E1 = E along the mid-chord line."""
+
+    E2_ratio: float = Field(gt=0.0, le=1.0, description="E2 / E1 (across the mid-chord line)")
+    G12_ratio: float = Field(gt=0.0, le=1.0, description="G12 / E1")
+
+
 class PartSpec(_M):
     name: str
     surface: str = Field(description="name of the case's lifting surface the part lies on")
@@ -129,6 +136,8 @@ class StructureSpec(_M):
     material: Material
     thickness_factor: float = Field(gt=0.0)
     minimum_thickness: float = Field(0.0, ge=0.0, description="m")
+    orthotropy: Orthotropy | None = Field(None, description="MAT8 for the parts of aerofoil thickness, fibres "
+                                                             "along each surface's mid-chord line")
     n_modes: int = Field(29, ge=1)
     parts: list[PartSpec]
     merge: list[tuple[str, str]] = []
@@ -251,6 +260,7 @@ class Assembly:
     conm2: list              # (eid, node, mass)
     clamp_node: int
     aux: dict = field(default_factory=dict)       # aux grid id -> xyz
+    theta: dict = field(default_factory=dict)     # element id -> THETA of an orthotropic (MAT8) element
     part_nodes: dict = field(default_factory=dict)
 
     # ----- mass ----------------------------------------------------------------------------
@@ -276,6 +286,16 @@ class Assembly:
         M = float(w.sum())
         return M, (w[:, None] * xyz).sum(axis=0) / M
 
+    def part_masses(self) -> dict:
+        """Plate mass of every part and mass of every beam line (kg)."""
+        out = {name: sum(self.spec.material.rho * T * area for _, _, T, _, area, _ in m.elements)
+               for name, m in self.meshes.items()}
+        for k, b in enumerate(self.spec.beams):
+            out[f"beam {b.name}"] = sum(me for eid, _, _, _, me in self.bars if (eid - 710000) // 1000 == k)
+        for _, n, me in self.conm2:
+            out["lumped masses"] = out.get("lumped masses", 0.0) + me
+        return out
+
     def consistent_mass_properties(self) -> tuple[float, np.ndarray]:
         """Mass and CG with each element's mass at its area centroid (not lumped), for comparison."""
         num, M = np.zeros(3), 0.0
@@ -293,51 +313,79 @@ class Assembly:
         return M, num / M
 
     # ----- deck ----------------------------------------------------------------------------
-    def write_bdf(self, path, n_modes: int | None = None, *, symmetry: str | None = None,
-                  plane_normal=(0.0, 1.0, 0.0), title: str = "ASSEMBLY") -> Path:
-        """Write the SOL 103 deck. ``symmetry`` = "symmetric" / "antisymmetric" adds SPCs on the nodes
-        of the plane through the origin normal to ``plane_normal`` (a basic axis): a half-model check."""
+    def write_bdf(self, path, n_modes: int | None = None, *, half: str | None = None,
+                  plane_axis: int = 1, title: str = "ASSEMBLY") -> Path:
+        """Write the SOL 103 deck.
+
+        ``half`` = "symmetric" or "antisymmetric" writes the half model on the positive side of the
+        plane x_k = 0 (k = ``plane_axis``, a basic axis; default y): nodes with x_k < 0 and what they
+        carry are dropped; what lies in the plane (plates, beams, masses, springs) keeps half its
+        mass and stiffness (plate T / 2 with 12I/T^3 x 4, so membrane, bending and mass all halve);
+        the plane's nodes get the symmetry (no translation across, no rotation about in-plane axes)
+        or antisymmetry conditions. The model must be mirror symmetric about that plane.
+        """
         nm = n_modes or self.spec.n_modes
-        mpc = any(j.get("mpc") for j in self.joints)
-        out = ["$ written by aerotsd.structure.assembly: plates, beams, joints; SI units",
+        tol = 1e-9 * max(1.0, float(np.ptp(np.array(list(self.nodes.values())), axis=0).max()))
+        k = int(plane_axis)
+        if half not in (None, "symmetric", "antisymmetric"):
+            raise StructureError("half", f"must be 'symmetric', 'antisymmetric' or None; got {half!r}")
+        keep = {n for n, p in self.nodes.items() if half is None or p[k] > -tol}
+        on_plane = set() if half is None else {n for n in keep if abs(self.nodes[n][k]) <= tol}
+
+        def inplane(ns):
+            return bool(on_plane) and all(n in on_plane for n in ns)
+
+        joints = [j for j in self.joints if all(a in keep and b in keep for a, b in j["pairs"])]
+        mpc = any(j.get("mpc") for j in joints)
+        out = ["$ written by aerotsd.structure.assembly: plates, beams, joints; SI units"
+               + (f"; {half} half model" if half else ""),
                "SOL 103", "CEND", f"TITLE = {title}", "ECHO = NONE", "METHOD = 1", "SPC = 1"]
         if mpc:
             out.append("MPC = 2")
         out += ["DISP = ALL", "BEGIN BULK", f"EIGRL   1                       {nm:<8d}", "PARAM   GRDPNT  0"]
         mat = self.spec.material
         out.append(_free("MAT1", [1, mat.E, None, mat.nu, mat.rho]))
-        for nid in sorted(self.nodes):
+        if self.spec.orthotropy is not None:
+            o = self.spec.orthotropy
+            out.append(_free("MAT8", [2, mat.E, o.E2_ratio * mat.E, mat.nu, o.G12_ratio * mat.E, None, None, mat.rho]))
+        for nid in sorted(keep):
             out.append(_free("GRID", [nid, None, *self.nodes[nid]]))
-        for nid in sorted(self.aux):
-            out.append(_free("GRID", [nid, None, *self.aux[nid]]))
+        for j in joints:
+            for nid in j["aux"]:
+                out.append(_free("GRID", [nid, None, *self.aux[nid]]))
         for eid, pid, ns, T, R, _ in self.quads:
-            out.append(_free("PSHELL", [pid, 1, T, 1, R]))
-            out.append(_free("CQUAD4", [eid, pid, *ns]))
-        for pid, (A, I1, I2, J) in self.pbars.items():
-            out.append(_free("PBAR", [pid, 1, A, I1, I2, J]))
+            if not all(n in keep for n in ns):
+                continue
+            if inplane(ns):
+                T, R = 0.5 * T, 4.0 * R
+            mid = 2 if eid in self.theta else 1
+            out.append(_free("PSHELL", [pid, mid, T, mid, R]))
+            out.append(_free("CQUAD4", [eid, pid, *ns] + ([float(self.theta[eid])] if eid in self.theta else [])))
+        used = set()
         for eid, pid, (a, b), v, _ in self.bars:
-            out.append(_free("CBAR", [eid, pid, a, b, *v]))
+            if a in keep and b in keep:
+                half_bar = inplane((a, b))
+                used.add((pid, half_bar))
+                out.append(_free("CBAR", [eid, pid + (50000 if half_bar else 0), a, b, *v]))
+        for pid, half_bar in sorted(used):
+            f = 0.5 if half_bar else 1.0
+            out.append(_free("PBAR", [pid + (50000 if half_bar else 0), 1, *(f * v for v in self.pbars[pid])]))
         for eid, n, me in self.conm2:
-            out.append(_free("CONM2", [eid, n, None, me]))
+            if n in keep:
+                out.append(_free("CONM2", [eid, n, None, me * (0.5 if n in on_plane else 1.0)]))
         eid = 800000
-        for j in self.joints:
-            for cards in j["cards"]:
+        for j in joints:
+            f = 0.5 if inplane(j["actuator"]) else 1.0
+            for card in j["cards"]:
                 eid += 1
-                out.append(cards(eid))
-        comps = {"symmetric": None, "antisymmetric": None}
-        if symmetry is not None:
-            k = int(np.argmax(np.abs(plane_normal)))
-            t, r = k + 1, k + 4
+                out.append(card(eid, f=f) if "f" in card.__code__.co_varnames else card(eid))
+        if half is not None:
+            t = k + 1
             others = [c for c in (1, 2, 3) if c != t]
-            rot_in = [c + 3 for c in others]
-            # symmetric: no motion through the plane, no rotation about in-plane axes
-            comps = {"symmetric": sorted([t] + rot_in), "antisymmetric": sorted(others + [r])}
-            if symmetry not in comps:
-                raise StructureError("symmetry", f"must be 'symmetric', 'antisymmetric' or None; got {symmetry!r}")
-            plane = [n for n, p in self.nodes.items() if abs(p[k]) < 1e-9 and n != self.clamp_node]
+            comps = {"symmetric": sorted([t] + [c + 3 for c in others]), "antisymmetric": sorted(others + [t + 3])}
             dep = self.dependent_components()
-            for n in sorted(plane):
-                c = "".join(str(v) for v in comps[symmetry] if v not in dep.get(n, ()))
+            for n in sorted(on_plane - {self.clamp_node}):
+                c = "".join(str(v) for v in comps[half] if v not in dep.get(n, ()))
                 if c:
                     out.append(f"SPC1    1       {c:<8s}{n:<8d}")
         out.append(f"SPC1    1       123456  {self.clamp_node:<8d}")
@@ -424,6 +472,7 @@ def build_assembly(spec: StructureSpec, base_dir=".") -> Assembly:
     L = spec.length_scale
     rho = spec.material.rho
     nodes: dict[int, tuple] = {}
+    theta: dict[int, float] = {}        # orthotropic elements: THETA (deg) from edge G1->G2 to the fibres
     meshes: dict[str, _Mesh] = {}
     quads = []
     names = [p.name for p in spec.parts] + [p.split for p in spec.parts if p.split]
@@ -485,6 +534,9 @@ def build_assembly(spec: StructureSpec, base_dir=".") -> Assembly:
                 return np.full(np.shape(X), t0)
         else:
             raise StructureError(f"{where}.thickness", f"must be 'aerofoil' or {{ratio: r}}; got {p.thickness!r}")
+        ortho = spec.orthotropy is not None and p.thickness == "aerofoil"
+        pf = ls.planform
+        mid_angle = math.degrees(math.atan2(s, pf.x_le[-1] - pf.x_le[0] + 0.5 * (pf.chord[-1] - pf.chord[0])))
         ncell = (y.size - 1, xi.size - 1)
         in_cs = np.zeros(ncell, bool)
         if cs is not None:
@@ -508,6 +560,8 @@ def build_assembly(spec: StructureSpec, base_dir=".") -> Assembly:
                     cen = _quad_centroid(P)
                     mesh.elements.append((mesh.ids[j, i], ns, T, R, area, cen))
                     quads.append((mesh.ids[j, i], mesh.ids[j, i], ns, T, R, rho * T * area))
+                    if ortho:
+                        theta[mesh.ids[j, i]] = mid_angle
             meshes[name] = mesh
 
     def part(name, where):
@@ -587,7 +641,7 @@ def build_assembly(spec: StructureSpec, base_dir=".") -> Assembly:
         conm2.append((750001 + k, node_at(part(msp.part, where), msp.xi, msp.y, where), msp.mass))
 
     asm = Assembly(spec=spec, nodes=nodes, meshes=meshes, quads=quads, bars=bars, pbars=pbars, joints=[],
-                   conm2=conm2, clamp_node=0)
+                   conm2=conm2, clamp_node=0, theta=theta)
     masses = asm.node_masses()
     aux_id = [900000]
 
@@ -648,7 +702,7 @@ def build_assembly(spec: StructureSpec, base_dir=".") -> Assembly:
         fa, mb = act
         if basic is not None:
             c = basic + 4
-            cards.append(lambda eid, fa=fa, mb=mb, c=c, k=kspring: _free("CELAS2", [eid, k, mb, c, fa, c]))
+            cards.append(lambda eid, fa=fa, mb=mb, c=c, k=kspring, f=1.0: _free("CELAS2", [eid, f * k, mb, c, fa, c]))
         else:
             use_mpc = True
             ga, gb = aux_id[0] + 1, aux_id[0] + 2
@@ -657,8 +711,9 @@ def build_assembly(spec: StructureSpec, base_dir=".") -> Assembly:
             asm.aux[gb] = nodes[mb]
             cards.append(lambda eid, g=ga, n=fa, e=e: _mpc_axis(g, n, e))
             cards.append(lambda eid, g=gb, n=mb, e=e: _mpc_axis(g, n, e))
-            cards.append(lambda eid, ga=ga, gb=gb, k=kspring: _free("CELAS2", [eid, k, gb, 1, ga, 1]))
-        asm.joints.append(dict(name=jsp.name, kind=jsp.kind, pairs=pairs, axis=e, k=kspring, inertia=I,
+            cards.append(lambda eid, ga=ga, gb=gb, k=kspring, f=1.0: _free("CELAS2", [eid, f * k, gb, 1, ga, 1]))
+        aux_ids = [aux_id[0] - 1, aux_id[0]] if basic is None else []
+        asm.joints.append(dict(name=jsp.name, kind=jsp.kind, pairs=pairs, axis=e, k=kspring, inertia=I, aux=aux_ids,
                                actuator=act, frequency_hz=jsp.frequency_hz, cards=cards, mpc=use_mpc,
                                dependent=dependent))
 
