@@ -57,11 +57,12 @@ def main(argv=None) -> int:
     spec, base = load_structure(args.structure)
     asm = build_assembly(spec, base)
     deck = asm.write_bdf(out / "tail_structure.bdf", title="TAIL: HORIZONTAL AND VERTICAL TAILS, FUSELAGE PLATES")
+    summary_parts = {k: round(v, 3) for k, v in asm.part_masses().items()}
     asm.write_parts(out / "tail_structure_parts.yaml")
     M, cg = asm.mass_properties()
     Mc, cgc = asm.consistent_mass_properties()
     summary = {"deck": deck.name, "nodes": len(asm.nodes), "cquad4": len(asm.quads), "cbar": len(asm.bars),
-               "mass_kg": M, "cg_m": cg.tolist(), "cg_consistent_m": cgc.tolist(),
+               "mass_kg": M, "cg_m": cg.tolist(), "cg_consistent_m": cgc.tolist(), "part_masses_kg": summary_parts,
                "joints": [{"name": j["name"], "inertia_kg_m2": j["inertia"], "stiffness_N_m_per_rad": j["k"],
                            "frequency_hz": j["frequency_hz"]} for j in asm.joints]}
     if not args.no_solve:

@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from aerotsd.structure import ModalModel, StructureError, compute_modes, mystran_available
+from aerotsd.structure import ModalModel, StructureError, compute_modes, mystran_available, read_f06_modes
 from aerotsd.structure.assembly import build_assembly, load_structure, parse_weight_summary
 from aerotsd.structure.mystran import run_mystran
 from aerotsd.structure.symmetry import classify_symmetry, mirror_pairs
@@ -36,13 +36,27 @@ def tail():
     return spec, base, build_assembly(spec, base)
 
 
+def coarse(spec):
+    """The tail on a mesh of half the default density (same rule): for the tests whose result does
+    not depend on the mesh (classification, half models), 4 times fewer nodes."""
+    spec = spec.model_copy(deep=True)
+    m = {p.name: p for p in spec.parts}
+    for name in ("ht_left", "ht_right"):
+        m[name].chord.n, m[name].span.n = 8, 8
+    m["hfus"].chord.stations = [0.0, 0.07, 0.17, 0.27, 0.37, 0.47, 0.5, 0.57, 0.67, 0.77, 0.87, 1.0]
+    m["hfus"].span.n = 4
+    m["vfus"].chord.n, m["vfus"].span.n = 12, 4
+    m["fin"].chord.n, m["fin"].span.n = 12, 10
+    return spec
+
+
 @pytest.fixture(scope="module")
 def tail_run(tail, tmp_path_factory):
     spec, base, asm = tail
     work = tmp_path_factory.mktemp("tail")
     deck = asm.write_bdf(work / "tail.bdf")
-    run = run_mystran(deck, work / "run")
-    model = compute_modes(deck, n_modes=29)
+    run = run_mystran(deck, work / "run")          # one MYSTRAN run: its F06 has the weights and the modes
+    model = read_f06_modes(run.f06, bdf_path=run.deck).select(range(29))
     return deck, run, model
 
 
@@ -94,12 +108,13 @@ def test_generalised_masses_positive_and_equal_phi_m_phi(tail, tail_run):
 
 
 @needs_mystran
-def test_classification_against_half_models(tail, tail_run, tmp_path):
+def test_classification_against_half_models(tail, tmp_path):
     # The symmetric (antisymmetric) half model has exactly the full model's symmetric (antisymmetric)
     # modes: their union is the full spectrum, and every mode the classifier calls symmetric is a
-    # mode of the symmetric half (a misclassified mode would not be found there).
-    asm = tail[2]
-    _, _, full = tail_run
+    # mode of the symmetric half (a misclassified mode would not be found there). Coarse mesh.
+    spec, base, _ = tail
+    asm = build_assembly(coarse(spec), base)
+    full = compute_modes(asm.write_bdf(tmp_path / "full.bdf"), n_modes=29)
     left, right = asm.part_nodes["ht_left"], asm.part_nodes["ht_right"]
     sym_full = classify_symmetry(full, left, right)
     assert {s.kind for s in sym_full} == {"symmetric", "antisymmetric"}
@@ -149,19 +164,16 @@ def test_classification_errors_name_the_node():
         mirror_pairs(m.node_ids, m.node_xyz, [1, 9], [3, 4])
 
 
-def _spec_with(**changes):
-    spec, base = load_structure(TAIL)
-    return spec.model_copy(update=changes, deep=True), base
-
-
 def test_pivot_node_missing_is_named():
     spec, base = load_structure(TAIL)
+    spec = coarse(spec)
     j = next(j for j in spec.joints if j.name == "ht_left_pivot")
     j.xi = 0.55
     with pytest.raises(StructureError, match=r"joints.ht_left_pivot \(pivot node\): part 'ht_left' has no node at "
                                              r"chord fraction 0.55"):
         build_assembly(spec, base)
     spec, base = load_structure(TAIL)
+    spec = coarse(spec)
     hf = next(p for p in spec.parts if p.name == "hfus")
     hf.chord.stations = [s for s in hf.chord.stations if s != 0.5]
     with pytest.raises(StructureError, match=r"joints.ht_left_pivot \(pivot node on the fixed part\): part 'hfus' has "
@@ -171,11 +183,13 @@ def test_pivot_node_missing_is_named():
 
 def test_part_without_surface_is_named():
     spec, base = load_structure(TAIL)
+    spec = coarse(spec)
     spec.parts[0].surface = "canard"
     with pytest.raises(StructureError, match=r"parts.ht_left.surface: part 'ht_left' cannot be mapped to a surface: "
                                              r"the case has no surface 'canard'"):
         build_assembly(spec, base)
     spec, base = load_structure(TAIL)
+    spec = coarse(spec)
     fin = next(p for p in spec.parts if p.name == "fin")
     fin.split = "elevator"
     with pytest.raises(StructureError, match=r"parts.fin.split: surface 'fin' has no control surface 'elevator' "
@@ -185,6 +199,7 @@ def test_part_without_surface_is_named():
 
 def test_merge_without_common_nodes_is_named():
     spec, base = load_structure(TAIL)
+    spec = coarse(spec)
     spec.merge = [("vfus", "ht_left")]
     with pytest.raises(StructureError, match="merge.vfus\\+ht_left: parts 'vfus' and 'ht_left' share no node"):
         build_assembly(spec, base)

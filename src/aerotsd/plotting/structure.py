@@ -88,7 +88,7 @@ def plot_mode_shapes(model, assembly, modes, path, *, scale: float = 0.15, title
         ax.set_axis_off()
         lab = f" {labels[p]}" if labels else ""
         ax.set_title(f"mode {m + 1}: {model.frequencies_hz[m]:.2f} Hz{lab}", fontsize=9)
-        ax.view_init(elev=25, azim=-125)
+        ax.view_init(elev=28, azim=35)          # from behind and above: both horizontal tails in view
     fig.suptitle(title)
     fig.tight_layout()
     path = Path(path)

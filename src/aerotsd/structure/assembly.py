@@ -46,6 +46,7 @@ from typing import Literal
 
 import numpy as np
 import yaml
+from scipy.spatial import cKDTree
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from .errors import StructureError
@@ -441,9 +442,12 @@ def _free(name: str, fields: list) -> str:
 
 
 # ---------------------------------------------------------------------------------------------
+_GAUSS: dict = {}
+
+
 def _gauss_mean_thickness(tfun, xi0, xi1, y0, y1, chord, n=4):
     """Area means of t and t^3 over one (xi, y) cell; the Jacobian is c(y) (times constants)."""
-    g, w = np.polynomial.legendre.leggauss(n)
+    g, w = _GAUSS[n] if n in _GAUSS else _GAUSS.setdefault(n, np.polynomial.legendre.leggauss(n))
     xi = 0.5 * (xi0 + xi1) + 0.5 * (xi1 - xi0) * g
     y = 0.5 * (y0 + y1) + 0.5 * (y1 - y0) * g
     X, Y = np.meshgrid(xi, y)
@@ -593,14 +597,14 @@ def build_assembly(spec: StructureSpec, base_dir=".") -> Assembly:
     for a, b in spec.merge:
         where = f"merge.{a}+{b}"
         ma, mb = part(a, where), part(b, where)
-        pa = {int(n): np.asarray(nodes[n]) for n in ma.ids.ravel() if n}
+        ida = np.array([int(n) for n in ma.ids.ravel() if n])
+        tree = cKDTree(np.array([nodes[n] for n in ida]))
         n_merged = 0
         for j, i in zip(*np.nonzero(mb.ids)):
             nb = int(mb.ids[j, i])
-            q = np.asarray(nodes[nb])
-            hit = [n for n, pp in pa.items() if np.linalg.norm(pp - q) < tol]
-            if hit:
-                mb.ids[j, i] = hit[0]
+            d, k = tree.query(nodes[nb])
+            if d < tol:
+                mb.ids[j, i] = ida[k]
                 del nodes[nb]
                 n_merged += 1
         if n_merged == 0:
