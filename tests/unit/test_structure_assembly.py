@@ -226,3 +226,52 @@ def test_joint_springs_follow_the_frequency_rule(tail):
             I += nm[n] * float(np.sum(np.cross(r, e) ** 2))
         assert j["inertia"] == pytest.approx(I, rel=1e-12)
         assert j["k"] == pytest.approx(I * (2 * np.pi * j["frequency_hz"]) ** 2, rel=1e-12)
+
+
+@needs_mystran
+def test_pivot_about_a_tilted_axis_uses_mpc(tail, tmp_path):
+    # a pivot axis off the basic axes goes through MPC equations and auxiliary grids; tilting the
+    # horizontal tails' axis by 1e-3 rad (the same joint up to O(1e-6) in the rigid inertia) must give
+    # the same frequencies as the basic-axis CELAS2/RBE2 form: 1e-3 relative (the tilt couples the
+    # pitch spring and the two tied rotations by 1e-3)
+    spec, base, _ = tail
+    ref = compute_modes(build_assembly(coarse(spec), base).write_bdf(tmp_path / "ref.bdf"), n_modes=6)
+    tilted = coarse(spec)
+    for j in tilted.joints:
+        if j.kind == "pivot":
+            j.axis = (0.0, 1.0, 1e-3)
+    asm = build_assembly(tilted, base)
+    assert all(j["mpc"] for j in asm.joints if j["kind"] == "pivot") and len(asm.aux) == 6
+    deck = asm.write_bdf(tmp_path / "tilted.bdf")
+    assert "MPC = 2" in deck.read_text()
+    m = compute_modes(deck, n_modes=6)
+    assert np.allclose(m.frequencies_hz, ref.frequencies_hz, rtol=1e-3)
+
+
+def test_f06_three_digit_exponent_without_e():
+    # MYSTRAN prints 2.650876E-152 as 2.650876-152 (Fortran drops the E); the row must still parse
+    from aerotsd.structure.f06 import _VEC_ROW, _f
+
+    line = "          50131        0  1.979401E-04 -7.127632E-14 -2.208953E-04  2.650876-152  0.0          -3.870237E-13"
+    m = _VEC_ROW.match(line)
+    assert m is not None and _f(m.group(6)) == pytest.approx(2.650876e-152, rel=1e-12)
+    assert _f("-1.5-003") == -1.5e-3 and _f("2.5+100") == 2.5e100 and _f("12") == 12.0
+
+
+def test_plots_are_written(tail, tmp_path):
+    # Fig. 15 and Figs. 16-17 style plots from the assembly's own nodes and a made-up modal model
+    from aerotsd.plotting.structure import plot_mode_shapes, plot_structure_vs_aero
+
+    spec, base, _ = tail
+    asm = build_assembly(coarse(spec), base)
+    ids = np.array(sorted(asm.nodes))
+    xyz = np.array([asm.nodes[i] for i in ids])
+    phi = np.zeros((2, ids.size, 6))
+    phi[0, :, 2] = xyz[:, 1]
+    phi[1, :, 2] = np.abs(xyz[:, 1])
+    model = ModalModel(frequencies_hz=[1.0, 2.0], generalized_masses=[1.0, 1.0], mode_shapes=phi, node_ids=ids,
+                       node_xyz=xyz)
+    struct = {p: np.array([asm.nodes[n] for n in v]) for p, v in asm.part_nodes.items()}
+    p1 = plot_structure_vs_aero(struct, {"all": xyz + 0.01}, tmp_path / "fig15.png")
+    p2 = plot_mode_shapes(model, asm, [0, 1], tmp_path / "modes.png", labels=["a", "b"])
+    assert p1.stat().st_size > 10_000 and p2.stat().st_size > 10_000
