@@ -76,9 +76,11 @@ def main(argv=None) -> int:
         model = compute_modes(deck, n_modes=spec.n_modes)
         write_modal_hdf5(model, out / "modes.h5", mode="w")
         sym = classify_symmetry(model, asm.part_nodes["ht_left"], asm.part_nodes["ht_right"])
-        rows = ["mode,frequency_hz,symmetry,index"]
+        shares = asm.energy_shares(model)
+        rows = ["mode,frequency_hz,symmetry,index,kinetic_energy_shares"]
         for k, (f, s) in enumerate(zip(model.frequencies_hz, sym)):
-            rows.append(f"{k + 1},{f:.4f},{s.kind},{s.index:+.4f}")
+            top = sorted(shares[k].items(), key=lambda kv: -kv[1])[:3]
+            rows.append(f"{k + 1},{f:.4f},{s.kind},{s.index:+.4f}," + " ".join(f"{p}:{v:.2f}" for p, v in top))
         (out / "modes.csv").write_text("\n".join(rows) + "\n")
         summary["frequencies_hz"] = [round(float(f), 3) for f in model.frequencies_hz]
         summary["symmetry"] = [s.kind for s in sym]

@@ -297,6 +297,19 @@ class Assembly:
             out["lumped masses"] = out.get("lumped masses", 0.0) + me
         return out
 
+    def energy_shares(self, model) -> list[dict]:
+        """Share of each part in every mode's kinetic energy, sum over its nodes of m |phi_T|^2 (the
+        lumped masses; a node merged into two parts counts in both, so shares may sum above 1)."""
+        nm = self.node_masses()
+        index = {int(n): k for k, n in enumerate(model.node_ids)}
+        out = []
+        for phi in np.asarray(model.mode_shapes):
+            e2 = np.sum(phi[:, :3] ** 2, axis=1)
+            tot = sum(nm[n] * e2[index[n]] for n in nm if n in index) or 1.0
+            out.append({p: sum(nm[n] * e2[index[n]] for n in ids if n in index) / tot
+                        for p, ids in self.part_nodes.items()})
+        return out
+
     def consistent_mass_properties(self) -> tuple[float, np.ndarray]:
         """Mass and CG with each element's mass at its area centroid (not lumped), for comparison."""
         num, M = np.zeros(3), 0.0
