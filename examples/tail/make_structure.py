@@ -1,11 +1,11 @@
-"""Write the tail's NASTRAN deck from structure.yaml, solve it with MYSTRAN, classify and plot the modes.
+"""Write the tail's NASTRAN deck from structure/structure.yaml, solve it with MYSTRAN, classify and plot the modes.
 
     python examples/tail/make_structure.py [-o OUTDIR] [--no-solve]
 
 Writes OUTDIR/tail_structure.bdf (+ tail_structure_parts.yaml, node ids of every part), and with
 MYSTRAN OUTDIR/modes.h5 (the same as `aerotsd modes tail_structure.bdf -n 29 -o modes.h5`),
 OUTDIR/modes.csv (frequency, symmetry by the horizontal tails), structure_vs_aero.png (Fig. 15) and
-mode-shape figures (Figs. 16-17). Every number of the tail lives in structure.yaml.
+mode-shape figures (Figs. 16-17). Every number of the tail lives in structure/structure.yaml.
 """
 
 from __future__ import annotations
@@ -48,7 +48,7 @@ def aero_points(case_path) -> dict:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("-s", "--structure", default=str(HERE / "structure.yaml"))
+    ap.add_argument("-s", "--structure", default=str(HERE / "structure" / "structure.yaml"))
     ap.add_argument("-o", "--outdir", default=str(HERE / "structure"))
     ap.add_argument("--no-solve", action="store_true")
     args = ap.parse_args(argv)

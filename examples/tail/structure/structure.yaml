@@ -1,13 +1,13 @@
 # Finite-element model of the horizontal + vertical tail (seed section III.B, Fig. 15): CQUAD4 plates on
 # the case's surfaces, edge beams, all-moving horizontal tails on pivots, a rudder on a hinge, clamped at
-# the bottom node of the vertical fuselage's leading-edge line. The sizing rule and why: README.md.
+# the bottom node of the vertical fuselage's leading-edge line. The sizing rule and why: ../README.md.
 # Generator: aerotsd.structure.assembly (python examples/tail/make_structure.py).
-case: steady_M090.yaml
-length_scale: 1.6          # m per case length unit: the horizontal tail's root chord (README.md)
+case: ../steady_M090.yaml
+length_scale: 1.6          # m per case length unit: the horizontal tail's root chord (../README.md)
 material: {E: 71.7e9, nu: 0.33, rho: 2810.0}     # aluminium 7075
 thickness_factor: 0.37     # plate thickness = factor x local aerofoil thickness (fuselage plates: x ratio x c_r)
 minimum_thickness: 0.002   # m, no plate thinner (leading and trailing edges of the biconvex sections)
-orthotropy: {E2_ratio: 0.132, G12_ratio: 0.139}   # tails: E1 = E along the mid-chord line (README.md)
+orthotropy: {E2_ratio: 0.132, G12_ratio: 0.139}   # tails: E1 = E along the mid-chord line (../README.md)
 n_modes: 29
 parts:
   - {name: ht_left, surface: ht_left, chord: {n: 16}, span: {n: 16}}
