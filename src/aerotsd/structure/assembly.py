@@ -30,9 +30,12 @@ scalar points):
 - a *hinge* (a line of pairs) is free about the hinge line at every pair (bearings) and carries
   the spring at one pair (the actuator).
 
-Units: SI (m, kg, N, s). Node ids: part k (0-based, in order) gets 10000 (k + 1) + local index;
-auxiliary grids 900000 + n. Lumped mass (MYSTRAN's default): a quarter of each CQUAD4's mass at
-each corner, half a CBAR's at each end; :meth:`Assembly.mass_properties` sums the same lumps, so
+Units: SI (m, kg, N, s). Ids: the nodes of part k (1-based, in order) are 100000 k + local index
+(a CQUAD4 takes its first corner's id); CBAR 10000000 + 10000 (beam) + n, CONM2 20000001 + n, joint
+elements 30000001 + n, PBAR 40000001 + beam, auxiliary grids 90000001 + n.
+
+Lumped mass (MYSTRAN's default): a quarter of each CQUAD4's mass at each corner, half a CBAR's at
+each end; :meth:`Assembly.mass_properties` sums the same lumps, so
 it equals MYSTRAN's GRID POINT WEIGHT GENERATOR (PARAM GRDPNT) to its printed digits.
 """
 
@@ -245,6 +248,7 @@ class _Mesh:
     y: np.ndarray            # span stations, planform units (nj)
     ids: np.ndarray          # (nj, ni) node ids, 0 where the part has no node
     elements: list = field(default_factory=list)   # (eid, (4 node ids), T, 12I/T^3, area, centroid)
+    cells: list = field(default_factory=list)      # (j, i) of each element
 
 
 @dataclass
@@ -292,7 +296,7 @@ class Assembly:
         out = {name: sum(self.spec.material.rho * T * area for _, _, T, _, area, _ in m.elements)
                for name, m in self.meshes.items()}
         for k, b in enumerate(self.spec.beams):
-            out[f"beam {b.name}"] = sum(me for eid, _, _, _, me in self.bars if (eid - 710000) // 1000 == k)
+            out[f"beam {b.name}"] = sum(me for eid, _, _, _, me in self.bars if (eid - _BAR0) // 10000 == k)
         for _, n, me in self.conm2:
             out["lumped masses"] = out.get("lumped masses", 0.0) + me
         return out
@@ -338,6 +342,8 @@ class Assembly:
         the plane's nodes get the symmetry (no translation across, no rotation about in-plane axes)
         or antisymmetry conditions. The model must be mirror symmetric about that plane.
         """
+        global _CONT
+        _CONT = itertools.count(1)          # continuation labels: the same deck for the same model
         nm = n_modes or self.spec.n_modes
         tol = 1e-9 * max(1.0, float(np.ptp(np.array(list(self.nodes.values())), axis=0).max()))
         k = int(plane_axis)
@@ -380,19 +386,19 @@ class Assembly:
             if a in keep and b in keep:
                 half_bar = inplane((a, b))
                 used.add((pid, half_bar))
-                out.append(_free("CBAR", [eid, pid + (50000 if half_bar else 0), a, b, *v]))
+                out.append(_free("CBAR", [eid, pid + (_HALF if half_bar else 0), a, b, *v]))
         for pid, half_bar in sorted(used):
             f = 0.5 if half_bar else 1.0
-            out.append(_free("PBAR", [pid + (50000 if half_bar else 0), 1, *(f * v for v in self.pbars[pid])]))
+            out.append(_free("PBAR", [pid + (_HALF if half_bar else 0), 1, *(f * v for v in self.pbars[pid])]))
         for eid, n, me in self.conm2:
             if n in keep:
                 out.append(_free("CONM2", [eid, n, None, me * (0.5 if n in on_plane else 1.0)]))
-        eid = 800000
+        eid = _JOINT0 - 1
         for j in joints:
             f = 0.5 if inplane(j["actuator"]) else 1.0
             for card in j["cards"]:
                 eid += 1
-                out.append(card(eid, f=f) if "f" in card.__code__.co_varnames else card(eid))
+                out.append(card(eid, f=f))
         if half is not None:
             t = k + 1
             others = [c for c in (1, 2, 3) if c != t]
@@ -433,6 +439,7 @@ def _fmt(v) -> str:
 
 
 _CONT = itertools.count(1)
+_BAR0, _CONM0, _JOINT0, _PBAR0, _AUX0, _HALF = 10_000_000, 20_000_001, 30_000_001, 40_000_001, 90_000_001, 5_000_000
 
 
 def _label() -> str:
@@ -501,6 +508,9 @@ def build_assembly(spec: StructureSpec, base_dir=".") -> Assembly:
     def new_mesh(name, placed, xi, y, keep):
         nonlocal k_part
         k_part += 1
+        if xi.size * y.size >= 100000 or k_part > 99:
+            raise StructureError(f"parts.{name}", f"at most 99 parts of fewer than 100000 nodes each; got part "
+                                                  f"{k_part} with {xi.size} x {y.size} nodes")
         ids = np.zeros((y.size, xi.size), np.int64)
         used = np.zeros_like(ids, bool)
         used[:-1, :-1] |= keep
@@ -511,7 +521,7 @@ def build_assembly(spec: StructureSpec, base_dir=".") -> Assembly:
         for j in range(y.size):
             for i in range(xi.size):
                 if used[j, i]:
-                    nid = 10000 * k_part + j * xi.size + i + 1
+                    nid = 100000 * k_part + j * xi.size + i + 1
                     ids[j, i] = nid
                     nodes[nid] = tuple(float(v) for v in pts[j, i])
         return _Mesh(name=name, part=placed, xi=xi, y=y, ids=ids)
@@ -576,6 +586,7 @@ def build_assembly(spec: StructureSpec, base_dir=".") -> Assembly:
                     area = 0.5 * float(np.linalg.norm(np.cross(d1, d2)))
                     cen = _quad_centroid(P)
                     mesh.elements.append((mesh.ids[j, i], ns, T, R, area, cen))
+                    mesh.cells.append((j, i))
                     quads.append((mesh.ids[j, i], mesh.ids[j, i], ns, T, R, rho * T * area))
                     if ortho:
                         theta[mesh.ids[j, i]] = mid_angle
@@ -626,11 +637,8 @@ def build_assembly(spec: StructureSpec, base_dir=".") -> Assembly:
     # element node ids are read back from the meshes (merged ids already in place)
     elem_nodes = {}
     for mesh in meshes.values():
-        ni = mesh.xi.size
         new_elems = []
-        for eid, ns, T, R, area, cen in mesh.elements:
-            k = eid % 10000 - 1
-            j, i = divmod(k, ni)
+        for (eid, _, T, R, area, cen), (j, i) in zip(mesh.elements, mesh.cells):
             ns2 = (int(mesh.ids[j, i]), int(mesh.ids[j, i + 1]), int(mesh.ids[j + 1, i + 1]), int(mesh.ids[j + 1, i]))
             new_elems.append((eid, ns2, T, R, area, cen))
             elem_nodes[eid] = ns2
@@ -642,25 +650,25 @@ def build_assembly(spec: StructureSpec, base_dir=".") -> Assembly:
     for k, bsp in enumerate(spec.beams):
         where = f"beams.{bsp.name}"
         mesh = part(bsp.part, where)
-        pid = 700001 + k
+        pid = _PBAR0 + k
         pbars[pid] = _box(*(L * v for v in bsp.box))
         line = {"root": mesh.ids[0, :], "tip": mesh.ids[-1, :], "le": mesh.ids[:, 0], "te": mesh.ids[:, -1]}[bsp.edge]
         line = [int(n) for n in line if n]
         v = mesh.part.normal
         for m, (a, b) in enumerate(zip(line[:-1], line[1:])):
             Lb = float(np.linalg.norm(np.asarray(nodes[b]) - np.asarray(nodes[a])))
-            bars.append((710000 + 1000 * k + m, pid, (a, b), tuple(float(c) for c in v),
+            bars.append((_BAR0 + 10000 * k + m, pid, (a, b), tuple(float(c) for c in v),
                          rho * pbars[pid][0] * Lb))
 
     conm2 = []
     for k, msp in enumerate(spec.masses):
         where = f"masses.{msp.name}"
-        conm2.append((750001 + k, node_at(part(msp.part, where), msp.xi, msp.y, where), msp.mass))
+        conm2.append((_CONM0 + k, node_at(part(msp.part, where), msp.xi, msp.y, where), msp.mass))
 
     asm = Assembly(spec=spec, nodes=nodes, meshes=meshes, quads=quads, bars=bars, pbars=pbars, joints=[],
                    conm2=conm2, clamp_node=0, theta=theta)
     masses = asm.node_masses()
-    aux_id = [900000]
+    aux_id = [_AUX0 - 1]
 
     def inertia(mesh, p0, e):
         ids = {int(n) for n in mesh.ids.ravel() if n}
@@ -707,14 +715,14 @@ def build_assembly(spec: StructureSpec, base_dir=".") -> Assembly:
                 cm = "123" + "".join(str(c) for c in (4, 5, 6) if c != basic + 4)
             else:
                 cm = "123"
-            cards.append(lambda eid, fa=fa, mb=mb, cm=cm: _free("RBE2", [eid, fa, int(cm), mb]))
+            cards.append(lambda eid, f=1.0, fa=fa, mb=mb, cm=cm: _free("RBE2", [eid, fa, int(cm), mb]))
             dependent.append((mb, {int(c) for c in cm}))
             if jsp.kind == "pivot" and basic is None:
                 use_mpc = True
                 n = mv.part.normal
                 for d in (np.cross(e, n), n):
                     d = d / np.linalg.norm(d)
-                    cards.append(lambda eid, fa=fa, mb=mb, d=d: _mpc_rel(mb, fa, d))
+                    cards.append(lambda eid, f=1.0, fa=fa, mb=mb, d=d: _mpc_rel(mb, fa, d))
                     dependent.append((mb, {4 + int(np.argmax(np.abs(d)))}))
         fa, mb = act
         if basic is not None:
@@ -726,8 +734,8 @@ def build_assembly(spec: StructureSpec, base_dir=".") -> Assembly:
             aux_id[0] += 2
             asm.aux[ga] = nodes[fa]
             asm.aux[gb] = nodes[mb]
-            cards.append(lambda eid, g=ga, n=fa, e=e: _mpc_axis(g, n, e))
-            cards.append(lambda eid, g=gb, n=mb, e=e: _mpc_axis(g, n, e))
+            cards.append(lambda eid, f=1.0, g=ga, n=fa, e=e: _mpc_axis(g, n, e))
+            cards.append(lambda eid, f=1.0, g=gb, n=mb, e=e: _mpc_axis(g, n, e))
             cards.append(lambda eid, ga=ga, gb=gb, k=kspring, f=1.0: _free("CELAS2", [eid, f * k, gb, 1, ga, 1]))
         aux_ids = [aux_id[0] - 1, aux_id[0]] if basic is None else []
         asm.joints.append(dict(name=jsp.name, kind=jsp.kind, pairs=pairs, axis=e, k=kspring, inertia=I, aux=aux_ids,
