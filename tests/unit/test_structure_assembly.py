@@ -275,3 +275,43 @@ def test_plots_are_written(tail, tmp_path):
     p1 = plot_structure_vs_aero(struct, {"all": xyz + 0.01}, tmp_path / "fig15.png")
     p2 = plot_mode_shapes(model, asm, [0, 1], tmp_path / "modes.png", labels=["a", "b"])
     assert p1.stat().st_size > 10_000 and p2.stat().st_size > 10_000
+
+
+STRIP_CASE = """name: strip
+flow: {mach: 0.5}
+geometry:
+  planform: {root_chord: 0.05, tip_chord: 0.05, semispan: 1.0}
+  section: flat plate
+grid: {n_chord: 8, n_span: 4}
+run: {kind: steady}
+"""
+
+
+@needs_mystran
+def test_cantilever_strip_from_a_case_matches_beam_theory(tmp_path):
+    # A one-surface case (a 1.0 x 0.05 m strip, nu = 0, so the plate is a beam) through the generator:
+    # its geometry, scale, thickness law and edge clamp against Euler-Bernoulli, f_k = (beta_k L)^2 /
+    # (2 pi L^2) sqrt(E I / (rho A)). 40 x 1 CQUAD4: discretisation below 0.1 % (the MYSTRAN strip test),
+    # so 0.5 % catches a wrong length scale, thickness or clamp.
+    import yaml
+
+    (tmp_path / "strip.yaml").write_text(STRIP_CASE)
+    spec = {"case": "strip.yaml", "length_scale": 2.0, "material": {"E": 70e9, "nu": 0.0, "rho": 2700.0},
+            "thickness_factor": 0.5, "n_modes": 4,
+            "parts": [{"name": "strip", "surface": "wing", "thickness": {"ratio": 0.005}, "chord": {"n": 1},
+                       "span": {"n": 40}}],
+            "clamp": {"part": "strip", "edge": "root"}}
+    (tmp_path / "s.yaml").write_text(yaml.safe_dump(spec))
+    asm = build_assembly(*load_structure(tmp_path / "s.yaml"))
+    L, b, t = 2.0, 0.1, 0.5 * 0.005 * 2.0                   # lengths scaled by 2, t = factor ratio L
+    assert asm.mass_properties()[0] == pytest.approx(2700.0 * L * b * t, rel=1e-12)
+    assert len(asm.clamp_nodes) == 2
+    m = compute_modes(asm.write_bdf(tmp_path / "strip.bdf"), n_modes=4)
+    fb = [bl ** 2 / (2 * np.pi * L ** 2) * np.sqrt(70e9 * b * t ** 3 / 12 / (2700.0 * b * t)) for bl in (1.87510, 4.69409)]
+    bending = [f for f, phi in zip(m.frequencies_hz, m.mode_shapes)
+               if np.max(np.abs(phi[:, 2])) > 0.5 * np.max(np.abs(phi[:, :3]))]
+    assert bending[0] == pytest.approx(fb[0], rel=5e-3) and bending[1] == pytest.approx(fb[1], rel=5e-3)
+    with pytest.raises(StructureError, match="clamp: give either xi and y"):
+        spec["clamp"] = {"part": "strip", "edge": "root", "xi": 0.0, "y": 0.0}
+        (tmp_path / "s.yaml").write_text(yaml.safe_dump(spec))
+        build_assembly(*load_structure(tmp_path / "s.yaml"))

@@ -8,7 +8,7 @@ surface with a control surface may be *split*: the control surface becomes its o
 own nodes, joined to the rest along the hinge line. Parts meet by *merging* coincident nodes
 (continuous structure), by *joints* (coincident node pairs tied in translation, free about an axis
 with a torsional spring: an all-moving surface's pivot, a control surface's hinge), and carry
-*edge beams* (CBAR) and lumped masses (CONM2). One node is clamped.
+*edge beams* (CBAR) and lumped masses (CONM2). One node (or one edge) is clamped.
 
 Sizing rule (documented with the example that uses it): a plate's thickness is ``factor`` times
 the local aerofoil thickness (``thickness: aerofoil``), or ``factor`` times a thickness ratio of
@@ -129,9 +129,13 @@ class MassSpec(_M):
 
 
 class ClampSpec(_M):
+    """The clamped node (all six components): a part's node at (xi, y), or every node of one of its
+    edges (``edge``: root, tip, le, te)."""
+
     part: str
-    xi: float
-    y: float
+    xi: float | None = None
+    y: float | None = None
+    edge: Literal["root", "tip", "le", "te"] | None = None
 
 
 class StructureSpec(_M):
@@ -263,7 +267,7 @@ class Assembly:
     pbars: dict              # pid -> (A, I1, I2, J)
     joints: list             # dicts: name, kind, pairs, axis, k, actuator, inertia
     conm2: list              # (eid, node, mass)
-    clamp_node: int
+    clamp_nodes: list
     aux: dict = field(default_factory=dict)       # aux grid id -> xyz
     theta: dict = field(default_factory=dict)     # element id -> THETA of an orthotropic (MAT8) element
     part_nodes: dict = field(default_factory=dict)
@@ -404,11 +408,12 @@ class Assembly:
             others = [c for c in (1, 2, 3) if c != t]
             comps = {"symmetric": sorted([t] + [c + 3 for c in others]), "antisymmetric": sorted(others + [t + 3])}
             dep = self.dependent_components()
-            for n in sorted(on_plane - {self.clamp_node}):
+            for n in sorted(on_plane - set(self.clamp_nodes)):
                 c = "".join(str(v) for v in comps[half] if v not in dep.get(n, ()))
                 if c:
                     out.append(f"SPC1    1       {c:<8s}{n:<8d}")
-        out.append(f"SPC1    1       123456  {self.clamp_node:<8d}")
+        for n in self.clamp_nodes:
+            out.append(f"SPC1    1       123456  {n:<8d}")
         out.append("ENDDATA")
         path = Path(path)
         path.write_text("\n".join(out) + "\n")
@@ -652,8 +657,7 @@ def build_assembly(spec: StructureSpec, base_dir=".") -> Assembly:
         mesh = part(bsp.part, where)
         pid = _PBAR0 + k
         pbars[pid] = _box(*(L * v for v in bsp.box))
-        line = {"root": mesh.ids[0, :], "tip": mesh.ids[-1, :], "le": mesh.ids[:, 0], "te": mesh.ids[:, -1]}[bsp.edge]
-        line = [int(n) for n in line if n]
+        line = [int(n) for n in _edge(mesh.ids, bsp.edge) if n]
         v = mesh.part.normal
         for m, (a, b) in enumerate(zip(line[:-1], line[1:])):
             Lb = float(np.linalg.norm(np.asarray(nodes[b]) - np.asarray(nodes[a])))
@@ -666,7 +670,7 @@ def build_assembly(spec: StructureSpec, base_dir=".") -> Assembly:
         conm2.append((_CONM0 + k, node_at(part(msp.part, where), msp.xi, msp.y, where), msp.mass))
 
     asm = Assembly(spec=spec, nodes=nodes, meshes=meshes, quads=quads, bars=bars, pbars=pbars, joints=[],
-                   conm2=conm2, clamp_node=0, theta=theta)
+                   conm2=conm2, clamp_nodes=[], theta=theta)
     masses = asm.node_masses()
     aux_id = [_AUX0 - 1]
 
@@ -743,9 +747,21 @@ def build_assembly(spec: StructureSpec, base_dir=".") -> Assembly:
                                dependent=dependent))
 
     where = "clamp"
-    asm.clamp_node = node_at(part(spec.clamp.part, where), spec.clamp.xi, spec.clamp.y, where)
+    c = spec.clamp
+    mesh = part(c.part, where)
+    if c.edge is not None and (c.xi is None and c.y is None):
+        asm.clamp_nodes = [int(n) for n in _edge(mesh.ids, c.edge) if n]
+    elif c.edge is None and c.xi is not None and c.y is not None:
+        asm.clamp_nodes = [node_at(mesh, c.xi, c.y, where)]
+    else:
+        raise StructureError(where, "give either xi and y (one node) or edge (root, tip, le, te)")
     asm.part_nodes = {name: sorted({int(n) for n in m.ids.ravel() if n}) for name, m in meshes.items()}
     return asm
+
+
+def _edge(ids: np.ndarray, edge: str) -> np.ndarray:
+    """Node ids along one edge of a structured part mesh (0 where the part has no node)."""
+    return {"root": ids[0, :], "tip": ids[-1, :], "le": ids[:, 0], "te": ids[:, -1]}[edge]
 
 
 def _mpc_axis(g: int, n: int, e) -> str:
