@@ -66,14 +66,18 @@ def main(argv=None) -> int:
                "joints": [{"name": j["name"], "inertia_kg_m2": j["inertia"], "stiffness_N_m_per_rad": j["k"],
                            "frequency_hz": j["frequency_hz"]} for j in asm.joints]}
     if not args.no_solve:
-        from aerotsd.structure import compute_modes, write_modal_hdf5
+        from dataclasses import replace
+
+        from aerotsd.structure import read_f06_modes, write_modal_hdf5
         from aerotsd.structure.assembly import parse_weight_summary
         from aerotsd.structure.mystran import run_mystran
         from aerotsd.structure.symmetry import classify_symmetry
 
         run = run_mystran(deck, out / "mystran")
-        summary["mystran_mass_kg"], summary["mystran_cg_m"] = (lambda m, c: (m, c.tolist()))(*parse_weight_summary(run.f06))
-        model = compute_modes(deck, n_modes=spec.n_modes)
+        m_gpwg, cg_gpwg = parse_weight_summary(run.f06)           # MYSTRAN's GRID POINT WEIGHT GENERATOR
+        summary["mystran_mass_kg"], summary["mystran_cg_m"] = m_gpwg, cg_gpwg.tolist()
+        model = read_f06_modes(run.f06, bdf_path=run.deck).select(range(spec.n_modes))   # as `aerotsd modes`
+        model = replace(model, source=f"MYSTRAN SOL 103 of {deck.name}")
         write_modal_hdf5(model, out / "modes.h5", mode="w")
         sym = classify_symmetry(model, asm.part_nodes["ht_left"], asm.part_nodes["ht_right"])
         shares = asm.energy_shares(model)
