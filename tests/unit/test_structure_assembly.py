@@ -315,3 +315,12 @@ def test_cantilever_strip_from_a_case_matches_beam_theory(tmp_path):
         spec["clamp"] = {"part": "strip", "edge": "root", "xi": 0.0, "y": 0.0}
         (tmp_path / "s.yaml").write_text(yaml.safe_dump(spec))
         build_assembly(*load_structure(tmp_path / "s.yaml"))
+
+
+def test_shipped_deck_is_current(tail, tmp_path):
+    # examples/tail/structure/tail_structure.bdf is what structure.yaml and the generator give today
+    # (regenerate with `python examples/tail/make_structure.py`)
+    asm = tail[2]
+    fresh = asm.write_bdf(tmp_path / "tail_structure.bdf",
+                          title="TAIL: HORIZONTAL AND VERTICAL TAILS, FUSELAGE PLATES").read_text()
+    assert fresh == (TAIL.parent / "tail_structure.bdf").read_text()
