@@ -72,8 +72,8 @@ def _crossing_case(mach, z_i, run=None, coefficients="nasa_ames", upper_grid=Non
     # trailing edge, 1.17 m) and, upward from the interface, cells as high as the lower block's top ones
     upper = dict(name="upper", orientation="vertical", origin=[0.0, 0.0, z_i],
                  mapping=dict(name="fin_grid", planform=dict(root_chord=1.2, tip_chord=1.2, semispan=0.4)),
-                 grid=dict(GRID, n_chord=32, cluster_le=0.0, cluster_te=0.0, n_span=10, cluster_tip=0.0,
-                           y_outboard=6.0, **(upper_grid or {})))
+                 grid={**GRID, **dict(n_chord=32, cluster_le=0.0, cluster_te=0.0, n_span=10, cluster_tip=0.0,
+                                       y_outboard=6.0), **(upper_grid or {})})
     return Case.model_validate(dict(name="crossing", flow=dict(mach=mach, alpha_deg=1.0, coefficients=coefficients),
                                     blocks=[lower, upper],
                                     interfaces=[dict(faces=["lower.zmax", "upper.ymin"])],

@@ -166,7 +166,7 @@ class PlaneTransfer:
             if index:   # 526 in the donor's index coordinates (see the module docstring)
                 I, J = np.meshgrid(np.arange(ud.shape[0], dtype=float), np.arange(ud.shape[1], dtype=float),
                                    indexing="ij")
-                iq, jq = index_coordinates(ud, vd, uq, vq)
+                iq, jq = smooth_index_coordinates(ud, vd, uq, vq)
                 su, sv, tu, tv = I, J, iq, jq
             else:
                 su, sv, tu, tv = ud, vd, uq, vq
