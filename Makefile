@@ -13,7 +13,7 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 demo: $(STAMP)
-	$(VENV)/bin/aerotsd run examples/agard445/steady.yaml -o out/agard445_steady
+	$(VENV)/bin/aerotsd run examples/tail/steady_M090.yaml -o out/tail_M090
 
 test: $(STAMP)
 	$(PY) -m pytest -q

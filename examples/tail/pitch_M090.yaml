@@ -61,7 +61,7 @@ interfaces:
   - {faces: [horizontal.zmax, vertical.ymin]}
 run:
   kind: forced
-  steady: {method: time, time_step: 0.5, max_iter: 12000, tol: 1.0e-5}
+  steady: {method: pseudo, max_iter: 4000, tol: 1.0e-5}
   motion: {kind: pitch, surfaces: [ht_left, ht_right], amplitude_deg: 0.5, reduced_frequency: 0.2}
   steps_per_cycle: 48
   cycles: 3

@@ -61,4 +61,4 @@ interfaces:
   - {faces: [horizontal.zmax, vertical.ymin]}
 run:
   kind: steady
-  steady: {method: time, time_step: 0.5, max_iter: 12000, tol: 1.0e-5}
+  steady: {method: pseudo, max_iter: 4000, tol: 1.0e-5}

@@ -492,7 +492,7 @@ def configuration_record(res: RunResult, x_ref: float = 0.25):
     """record(solver, dt, scheme) for run_forced on several blocks: CL (global lift over the reference
     area), CM, and per-surface loads and Cp for the harmonics."""
     area = res.case.reference.area / res.c_ref**2 if res.case.reference.area else sum(
-        float(np.sum(b.grid.b_n[b.grid.js] * b.grid.dy[b.grid.js])) for b in res.blocks if b.orientation == "horizontal") or 1.0
+        float(np.sum(b.grid.b_n[b.grid.js] * b.grid.dy[b.grid.js])) for b in res.blocks if b.orientation == "horizontal" and not b.empty) or 1.0
 
     def record(solver, dt, sch):
         bl = [compute_loads(b.solver, dt, sch, x_ref=x_ref) for b in res.blocks]
@@ -532,6 +532,9 @@ def execute(res: RunResult, log=None) -> RunResult:
         if log:
             log(f"steady: {res.steady.iterations} iterations, rms {res.steady.rms[-1]:.3e}, "
                 f"converged {res.steady.converged}, CL {res.steady_loads.CL:+.5f}, CM {res.steady_loads.CM:+.5f}")
+            if res.steady.block_drop:
+                log("  residual drop per block: " + ", ".join(
+                    f"{b.name} {d:.1e}" for b, d in zip(res.blocks, res.steady.block_drop)))
         if case.run.kind == "forced":
             amp = m.amplitude_deg if m.kind == "plunge" else np.radians(m.amplitude_deg)
             if m.law == "sinusoidal":

@@ -78,6 +78,9 @@ def write_results(res, path: Path) -> None:
         _put(st, "rms", np.array(res.steady.rms))
         st.attrs["converged"] = bool(res.steady.converged)
         st.attrs["iterations"] = int(res.steady.iterations)
+        if res.steady.block_drop:
+            st.attrs["residual_drop_per_block"] = np.array(res.steady.block_drop)
+            st.attrs["blocks"] = [b.name for b in res.blocks]
         if res.steady_loads is not None:
             st.attrs["CL"], st.attrs["CM"] = res.steady_loads.CL, res.steady_loads.CM
         if not res.multiblock:

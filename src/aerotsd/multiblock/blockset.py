@@ -77,7 +77,8 @@ class BlockSet:
         rms = float(np.sqrt(np.sum(n * np.array([i.rms for i in infos]) ** 2) / n.sum()))
         worst = int(np.argmax([i.max for i in infos]))
         return IterationInfo(rms=rms, max=infos[worst].max, argmax=infos[worst].argmax,
-                             dphi=max(i.dphi for i in infos), block=self.blocks[worst].name)
+                             dphi=max(i.dphi for i in infos), block=self.blocks[worst].name,
+                             block_rms=tuple(i.rms for i in infos))
 
     def steady_rms(self) -> float:
         self.exchange()

@@ -26,8 +26,7 @@ def plot_interface_points(res, path: Path) -> Path:
             ax.plot(ur, vr, ",", color="k")
             ax.plot(ur.ravel(), vr.ravel(), ".", ms=1.5, color="C0")
             ax.set_title(f"grid points on {solver.name}.{face}")
-            ax.set_xlim(-1.5, 3.0)
-            ax.set_ylim(-2.0, 2.0)
+            _limits(ax, res, itf)
             ax.set_aspect("equal")
             ax.set_xlabel("x / c_r")
             ax.set_ylabel("y / c_r")
@@ -35,6 +34,36 @@ def plot_interface_points(res, path: Path) -> Path:
     fig.savefig(path, dpi=120)
     plt.close(fig)
     return path
+
+
+def _window(res, itf, pad: float = 0.75):
+    """Axis limits of an interface view: the extent of every lifting surface projected on the
+    interface plane, ``pad`` root chords around it."""
+    from ..multiblock.block import to_global
+    from ..grid.sheared import WING
+
+    ax = int(np.argmax(np.abs(itf.receiver_normal)))
+    a, b = [k for k in range(3) if k != ax]
+    pts = []
+    for bm in res.blocks:
+        g = bm.grid
+        on = g.surf == WING
+        if on.any():
+            X = g.x_nodes()[on]
+            Y = np.broadcast_to(g.y[None, :], on.shape)[on]
+            loc = np.stack((X, Y, np.zeros_like(X)), axis=-1)
+            pts.append(to_global(bm.orientation, loc) + bm.origin)
+    if not pts:
+        return None
+    P = np.concatenate(pts)
+    return ((P[:, a].min() - pad, P[:, a].max() + pad), (P[:, b].min() - pad, P[:, b].max() + pad))
+
+
+def _limits(ax, res, itf):
+    w = _window(res, itf)
+    if w is not None:
+        ax.set_xlim(*w[0])
+        ax.set_ylim(*w[1])
 
 
 def _inplane(p, itf):
@@ -89,8 +118,7 @@ def plot_interface_potentials(res, path: Path, exact=None) -> Path:
             ax.set_title(f"(ghost - exact) / range, max {d['max_err']:.1e}")
             fig.colorbar(es, ax=ax)
         for ax in axes[r]:
-            ax.set_xlim(-1.5, 3.0)
-            ax.set_ylim(-2.0, 2.0)
+            _limits(ax, res, res.interfaces[r])
             ax.set_aspect("equal")
             ax.set_xlabel("x / c_r")
             ax.set_ylabel("y / c_r")

@@ -54,6 +54,7 @@ class SteadyHistory:
     iterations: int = 0
     wall_time: float = 0.0
     time_step: float | None = None   # method "time": the final step (halved while inner iterations stall)
+    block_drop: tuple = ()           # several blocks: each block's residual over its first one
 
 
 def _grid_extremes(solver) -> tuple[float, float]:
@@ -180,19 +181,27 @@ def _time_march_loop(solver, c, h, sch, log):
 
 
 def _steady_loop(solver, c, h, dts, sch, log):
+    """Pseudo-time iterations until the RMS residual has dropped by ``c.tol``; with several
+    blocks, until it has in every block (each against its own first residual)."""
     r_first = None
+    b_first = None
     for it in range(c.max_iter):
         info = solver.iterate(float(dts[it % c.cycle]), sch, steady=True)
         h.rms.append(info.rms)
         h.max.append(info.max)
         h.iterations = it + 1
         r_first = info.rms if r_first is None else r_first
+        if info.block_rms:
+            b = np.array(info.block_rms)
+            b_first = b if b_first is None else b_first
+            h.block_drop = tuple(float(v) for v in b / np.where(b_first > 0, b_first, 1.0))
         if r_first > 0 and info.rms > c.growth_limit * r_first:
             raise SolverDivergence(info.block or solver.name, 0, it, info.argmax, info.rms,
                                    "lower steady.s_max (the largest pseudo time step)")
         if log and it % 100 == 0:
             log(f"  iter {it:5d}  rms {info.rms:.3e}  max {info.max:.3e} at {info.argmax}")
-        if info.rms < c.tol * r_first or info.rms == 0.0:
+        done = max(h.block_drop) < c.tol if info.block_rms else info.rms < c.tol * r_first
+        if done or info.rms == 0.0:
             h.converged = True
             break
 

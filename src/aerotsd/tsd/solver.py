@@ -43,6 +43,7 @@ class IterationInfo:
     argmax: tuple       # (i, j, k) of max |R|
     dphi: float         # max |dphi| of the update
     block: str | None = None   # the block of max |R| (several blocks)
+    block_rms: tuple = ()      # RMS residual of each block (several blocks)
 
 
 class BlockSolver:
