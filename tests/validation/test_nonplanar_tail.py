@@ -28,12 +28,13 @@ KEYS = ("CY_beta_fin", "CY_beta_fin_isolated", "Cl_beta_ht", "CL_alpha_ht")
 
 
 def test_tail_quantities_are_converged_to_a_few_percent():
-    """Default boxes (392) against twice the counts each way (1568): every quantity changes by
-    less than 2.5 % (observed 0.6 / 1.2 / 1.6 / 1.2 % for the four in KEYS). The error is first
-    order (slow test below): the default counts sit 1.3 / 2.5 / 3.4 / 2.6 % from the Richardson
-    limit, the doubled counts half as far; compare the TSD with the limits, or with the doubled
-    counts at least, not with the default counts, against a 5 % band. The horizontal block raises the
-    fin's side-force slope (end-plate effect, observed ratio 1.175 / 1.182)."""
+    """Default boxes (344) against twice the counts each way (1376): every quantity changes by
+    less than 6 % (observed 2.6 / 2.5 / 5.0 / 1.1 % for the four in KEYS). The error is first
+    order (slow test below): the default counts sit 5.6 / 5.2 / 11 / 2.4 % from the Richardson
+    limit, the doubled counts half as far; compare the TSD with the limits, not with the default
+    counts, against a 5 % band. The horizontal block raises the fin's side-force slope a little
+    (end-plate effect, observed ratio 1.035 / 1.034: the vertical plate's foot stands 0.15 above
+    the horizontal plate, as in the TSD tail)."""
     panels, g = load()
     a = interference_derivatives(panels, 0.5, fin=g["fin"], horizontal_block=g["horizontal_block"],
                                  horizontal_tails=g["horizontal_tails"], roll_point=g["roll_point"])
@@ -43,9 +44,9 @@ def test_tail_quantities_are_converged_to_a_few_percent():
     for k in KEYS + ("end_plate_ratio",):
         print(f"{k:22s} {a[k]: .5f}  refined {b[k]: .5f}  ({b[k] / a[k] - 1.0:+.2%})")
     for k in KEYS:
-        assert abs(b[k] / a[k] - 1.0) < 0.025, k
+        assert abs(b[k] / a[k] - 1.0) < 0.06, k
     assert a["CY_beta_fin"] < a["CY_beta_fin_isolated"] < 0.0
-    assert 1.1 < b["end_plate_ratio"] < 1.3
+    assert 1.01 < b["end_plate_ratio"] < 1.1
     assert b["CL_alpha_ht"] > 0.0 and b["Cl_beta_ht"] != 0.0
 
 
@@ -63,9 +64,9 @@ def test_vertical_block_does_not_change_the_lift_at_zero_sideslip():
 
 @pytest.mark.slow
 def test_tail_quantities_converge_at_first_order():
-    """Box counts x1, x2, x4 (392, 1568, 6272 boxes): observed order of each quantity between 0.7
-    and 1.4 (first order, as the planar lattice's lift slope), and the x4 value within 1 % of the
-    Richardson limit. The printed limits are the lattice's numbers for the TSD comparison."""
+    """Box counts x1, x2, x4 (344, 1376, 5504 boxes): observed order of each quantity between 0.7
+    and 1.4 (first order, as the planar lattice's lift slope), and the x4 value within 3 % of the
+    Richardson limit (observed 1.4 / 1.3 / 2.7 / 0.6 %). The printed limits are the lattice's numbers for the TSD comparison."""
     res = []
     for r in (1, 2, 4):
         panels, g = load(refine=r)
@@ -77,4 +78,4 @@ def test_tail_quantities_converge_at_first_order():
         lim = v[2] + (v[2] - v[1]) / (2.0**p - 1.0)
         print(f"{k:22s} {np.round(v, 5)}  order {p:.2f}  Richardson {lim:.5f}")
         assert 0.7 < p < 1.4, k
-        assert abs(v[2] / lim - 1.0) < 0.01, k
+        assert abs(v[2] / lim - 1.0) < 0.03, k
