@@ -41,6 +41,8 @@ to the power 1 / r; r = 0.71, 1, 1.41, and 2 outside the test):
   remainder comes from the kinks of the index-to-position map (leading-edge spacing, planform
   breaks), still above 1e-4.
 
+The transfer uses the cubic inverse since it was measured (multiblock/interface.py).
+
 Tolerances: 1.5x the measured values (the grid is the case's own, so its details may shift
 with the case), the observed orders with a margin of about 0.5 below the measured ones;
 acceptance 6's 1e-4 of the range is asserted where it holds (760 at L = 4 c_r, measured
@@ -109,13 +111,13 @@ def test_both_directions_on_the_default_grid(grids):
     e760, e526 = (transfer_error(itf[m], lifting_element(1.0)) for m in ("akima760", "akima526-index"))
     print(f"L = 1 c_r: 760 {e760:.2e}, 526 {e526:.2e} of the range")
     assert 0.0 < e760 <= 1.2e-3           # measured 8.1e-4
-    assert 0.0 < e526 <= 4.6e-3           # measured 3.05e-3
+    assert 0.0 < e526 <= 4.5e-4           # measured 3.0e-4 (3.05e-3 with the bilinear inverse)
     # acceptance 6's 1e-4 of the range: 760 for a field on the 4-chord scale (measured 8.4e-5)
     assert transfer_error(itf["akima760"], lifting_element(4.0)) <= 1e-4
 
 
-@pytest.mark.xfail(strict=True, reason="526 in index coordinates places receivers by the bilinear "
-                   "inverse of the cell map: 1.9e-3 of the range even at L = 4 c_r (module docstring)")
+@pytest.mark.xfail(strict=True, reason="526 in index coordinates: 2.4e-4 of the range at L = 4 c_r with the "
+                   "cubic inverse of the index map, the kinks of the map remain (module docstring)")
 def test_526_meets_acceptance_on_a_smooth_field(grids):
     assert transfer_error(_by_method(grids[1.0])["akima526-index"], lifting_element(4.0)) <= 1e-4
 
@@ -130,7 +132,7 @@ def test_observed_order_under_refinement(grids):
         orders[m] = np.log(e[0] / e[2]) / np.log(1.4142 / 0.7071)
     print(f"observed orders: {orders}")
     assert orders["akima760"] >= 2.7        # measured 3.2
-    assert orders["akima526-index"] >= 1.2  # measured 1.7
+    assert orders["akima526-index"] >= 1.2  # measured 1.56 (1.7 with the bilinear inverse)
 
 
 def test_760_exchange_estimates_only_used_nodes_bit_identically(grids):

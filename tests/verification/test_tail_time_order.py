@@ -4,7 +4,7 @@ tails converges in the time step at the order of the BDF2 scheme.
 The coarse tail of test_tail_symmetry.py (M = 0.90, both blocks) with the all-moving tails
 pitching about their pivots (0.5 deg, k = 0.2; examples/tail/pitch_M090.yaml), 3 cycles, the
 harmonic from the last, at 16, 32 and 64 steps per cycle. The internal iterations are converged
-hard (inner_tol 1e-6, up to 20 per step) so that the step error is the scheme's. The issue asks
+hard (inner_tol 1e-5, up to 60 per step: the ghost-plane coupling converges slowly, a residual drop of about 500 in 40 internal iterations against 8000 for one block) so that the step error is the scheme's. The issue asks
 for an observed order >= 1.8 (BDF2 is second order; the starting cycles' transient decays and
 the coarse grid keeps the run short). The hinge moment of the left tail equals the right one's
 (the tail is mirror symmetric to round-off, test_tail_symmetry.py).
@@ -30,7 +30,7 @@ def pitching_tail(steps_per_cycle: int) -> Case:
     d = coarse_tail().model_dump(exclude_none=True)
     run = yaml.safe_load((ROOT / "examples" / "tail" / "pitch_M090.yaml").read_text())["run"]
     d["run"].update(kind="forced", motion=run["motion"], steps_per_cycle=steps_per_cycle, cycles=3,
-                    harmonic_cycles=1, max_inner=20, inner_tol=1e-6)
+                    harmonic_cycles=1, max_inner=60, inner_tol=1e-5)
     return Case.model_validate(d)
 
 

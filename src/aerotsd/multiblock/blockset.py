@@ -16,6 +16,8 @@ from ..tsd.solver import IterationInfo
 
 
 class BlockSet:
+    gauss_seidel = True
+
     def __init__(self, blocks, interfaces=()):
         self.blocks = list(blocks)
         self.interfaces = list(interfaces)
@@ -71,8 +73,15 @@ class BlockSet:
 
     def iterate(self, dt: float, scheme, steady: bool = False, tau: float | None = None) -> IterationInfo:
         """Exchange, then one AF iteration per block; the RMS over all nodes of all blocks."""
-        self.exchange()
-        infos = [b.iterate(dt, scheme, steady=steady, tau=tau) for b in self.blocks]
+        infos = []
+        for b in self.blocks:
+            if self.gauss_seidel:      # each block's ghost planes from the newest neighbours
+                for itf in self.interfaces:
+                    if itf.receiver is b:
+                        itf.exchange()
+            elif b is self.blocks[0]:
+                self.exchange()
+            infos.append(b.iterate(dt, scheme, steady=steady, tau=tau))
         n = np.array([b.grid.n_nodes for b in self.blocks], float)
         rms = float(np.sqrt(np.sum(n * np.array([i.rms for i in infos]) ** 2) / n.sum()))
         worst = int(np.argmax([i.max for i in infos]))

@@ -45,7 +45,7 @@ def _window(res, itf, pad: float = 0.75):
     ax = int(np.argmax(np.abs(itf.receiver_normal)))
     a, b = [k for k in range(3) if k != ax]
     pts = []
-    for bm in res.blocks:
+    for bm in getattr(res, "blocks", []):
         g = bm.grid
         on = g.surf == WING
         if on.any():
