@@ -1,4 +1,4 @@
-"""Modal aeroelastic coupling of one TSD block (seed section II.B; eqs. 3-6).
+"""Modal aeroelastic coupling of one TSD block or several (seed section II.B; eqs. 3-6).
 
 * Mode shapes are splined from the structural nodes to the block's surface with the infinite
   plate spline: deflection h at the nodes, cell-averaged slope dh/dx from h at the xi faces
@@ -11,6 +11,9 @@
   latest generalised force (StructuralTimeMarcher.trial), so the structure is converged inside
   the step together with the flow and does not lag it. The step is accepted when both the flow
   residual and the generalised coordinates have converged (or at max_inner).
+* Several blocks (a BlockSet, its BlockConditions and the BlockModes of aeroelastic/parts.py):
+  the same loop; the surface conditions are set per block, and the generalised forces are summed
+  over every surface of every block.
 
 Units: structural model in SI (m, kg, s); mode shapes in m per unit generalised coordinate.
 """
@@ -148,6 +151,27 @@ def generalized_forces(dcp: np.ndarray, gaf: np.ndarray, q_inf: float) -> np.nda
     return q_inf * np.tensordot(gaf, dcp, axes=([1, 2], [0, 1]))
 
 
+def block_solvers(solver) -> list:
+    """The block solvers of a BlockSolver (itself) or a BlockSet (its blocks)."""
+    return list(getattr(solver, "blocks", [solver]))
+
+
+def block_gafs(modes) -> list:
+    """The Gauss weights [n_modes, ni, nj] of every block: SplinedModes (one block) or BlockModes."""
+    return [m.gaf for m in getattr(modes, "blocks", [modes])]
+
+
+def configuration_forces(solver, modes, q_inf: float, dt, scheme, aero: bool = True):
+    """(Q summed over every surface of every block, Loads of every block) of the current state;
+    ``dt``/``scheme`` None: the steady pressures. ``aero=False``: Q = 0 (the loads still computed)."""
+    solvers, gafs = block_solvers(solver), block_gafs(modes)
+    if len(solvers) != len(gafs):
+        raise ValueError(f"modes: splined on {len(gafs)} block(s), the solver has {len(solvers)}")
+    loads = [compute_loads(s, dt, scheme) for s in solvers]
+    Q = sum(generalized_forces(L.dcp, gf, q_inf) for L, gf in zip(loads, gafs))
+    return (Q if aero else np.zeros_like(Q)), loads
+
+
 def aeroelastic_response(solver, bc: SurfaceCondition, modes: SplinedModes, model, *, velocity: float,
                          density: float, c_ref: float, dt: float, n_steps: int, q0dot: np.ndarray,
                          integrator: str = "state_transition", time_order: int = 2, max_inner: int = 8,
@@ -156,7 +180,11 @@ def aeroelastic_response(solver, bc: SurfaceCondition, modes: SplinedModes, mode
                          history: AeroelasticHistory | None = None, log=None) -> AeroelasticHistory:
     """March the coupled system from the solver's current (steady) state.
 
-    ``bc`` carries the static surface condition and the mode shapes (``modes.shapes``) in order;
+    One block: ``solver`` a BlockSolver, ``bc`` a SurfaceCondition carrying the static surface
+    condition and the mode shapes (``modes.shapes``) in order, ``modes`` its SplinedModes. Several:
+    ``solver`` a BlockSet, ``bc`` its BlockConditions (each block's condition with that block's
+    shapes of the modes, in order), ``modes`` the BlockModes; the generalised forces are summed over
+    the blocks, ``CL`` in the history is the first block's.
     ``dt`` is the flow time step in c_r/U; the structure steps dt c_r / U seconds.
     ``q0dot`` initial modal velocities (1/s). ``aero=False`` switches the aerodynamic forces off.
     """
@@ -168,8 +196,7 @@ def aeroelastic_response(solver, bc: SurfaceCondition, modes: SplinedModes, mode
     q_inf = 0.5 * density * U * U
     dt_s = dt * c_ref / U
     sch = TIME_SCHEMES[time_order]
-    loads = compute_loads(solver, None, None)
-    Q0 = generalized_forces(loads.dcp, modes.gaf, q_inf) if aero else np.zeros(n)
+    Q0, _ = configuration_forces(solver, modes, q_inf, None, None, aero)
     marcher = StructuralTimeMarcher(integ, np.concatenate([np.zeros(n), np.asarray(q0dot, float)]), Q0)
     solver.reset_history()
     t0 = _time.perf_counter()
@@ -182,8 +209,7 @@ def aeroelastic_response(solver, bc: SurfaceCondition, modes: SplinedModes, mode
             solver.set_surface_bc(*bc.evaluate(x[:n], x[n:] * c_ref / U))
             info = solver.iterate(dt, sch, tau=pseudo_tau(solver, m, pseudo_levels, s_top))
             r0 = info.rms if r0 is None else r0
-            loads = compute_loads(solver, dt, sch)
-            Q_est = generalized_forces(loads.dcp, modes.gaf, q_inf) if aero else np.zeros(n)
+            Q_est, loads = configuration_forces(solver, modes, q_inf, dt, sch, aero)
             x_new = marcher.trial(Q_est, dt_s)
             dq = np.max(np.abs(x_new[:n] - x[:n])) / max(np.max(np.abs(x_new[:n])), 1e-30)
             x = x_new
@@ -194,7 +220,7 @@ def aeroelastic_response(solver, bc: SurfaceCondition, modes: SplinedModes, mode
         h.q.append(x[:n].copy())
         h.qdot.append(x[n:].copy())
         h.Q.append(Q_est.copy())
-        h.CL.append(loads.CL)
+        h.CL.append(loads[0].CL)
         h.inner.append(m + 1)
         if log and step % 100 == 0:
             log(f"  step {step:5d}  t {marcher.t:.4f} s  q {np.array2string(x[:n], precision=3)}  inner {m + 1}")
