@@ -24,7 +24,7 @@ import pytest
 import yaml
 
 from aerotsd.aeroelastic.coupling import aeroelastic_response, configuration_forces
-from aerotsd.aeroelastic.parts import StructuralPart, parts_from_assembly, spline_modes_by_parts
+from aerotsd.aeroelastic.parts import StructuralPart, modal_conditions, parts_from_assembly, spline_modes_by_parts
 from aerotsd.flutter.identify import matrix_pencil
 from aerotsd.grid.sheared import WING
 from aerotsd.io.case import Case
@@ -40,12 +40,12 @@ ROOT = Path(__file__).resolve().parents[2]
 TAIL = ROOT / "examples" / "tail"
 
 
-def coarse_tail(vertical=True, n_chord=12):
+def coarse_tail(vertical=True, n_chord=12, stretch=1.3):
     d = yaml.safe_load((TAIL / "steady_M090.yaml").read_text())
     if not vertical:
         d["blocks"], d["interfaces"] = d["blocks"][:1], []
     for b in d["blocks"]:
-        b["grid"].update(n_chord=n_chord, stretch_x=1.3, stretch_y=1.3, stretch_z=1.3)
+        b["grid"].update(n_chord=n_chord, stretch_x=stretch, stretch_y=stretch, stretch_z=stretch)
         for s in b["surfaces"]:
             s["n_span"] = max(2, s["n_span"] // 2)
     return Case.model_validate(d)
@@ -234,3 +234,38 @@ def test_bad_parts_and_far_nodes_are_named(tail):
                             p.cutout, p.span_range) for p in parts]
     with pytest.raises(ModalDataError, match=r"node\(s\) of part 'fin' are not in the modal model .*999999"):
         spline_modes_by_parts(model, res.blocks, short, c_ref=res.c_ref, length_scale=L)
+
+
+def test_coupled_multiblock_loop_without_air_reproduces_the_in_vacuo_modes():
+    """Zero dynamic pressure (density 0): the two-block tail flow is marched with both blocks'
+    surfaces moving in the modes (a pivot rotation of the left tail, 10 Hz, on the horizontal block;
+    the rudder's hinge rotation, 12 Hz, on the vertical one) and the generalised forces summed over
+    the blocks, while the structure must vibrate freely. The state-transition integrator is exact
+    for free vibration, so frequency and damping of both modes over 50 cycles of the lowest are
+    those in vacuo to the identification's round-off: tolerance 1e-4 (issue 12), as for one wing.
+    Coarse grid, 4 steps per period of the highest mode (enough for the pencil: above Nyquist)."""
+    spec, base = load_structure(TAIL / "structure" / "structure.yaml")
+    asm = build_assembly(spec, base)
+    L = spec.length_scale
+    res = prepare(coarse_tail(n_chord=8, stretch=1.5))
+    vb = res.blocks[1]
+    e, p0, _ = _hinge_axis(vb, vb.surface("fin"), res.c_ref)
+    model = rigid_modes(asm, [("ht_left", np.array([0.0, 1.0, 0.0]), _pivot(asm, "ht_left_pivot")),
+                              ("rudder", e, p0 * L * res.c_ref)], freqs=[10.0, 12.0])
+    modes = spline_modes_by_parts(model, res.blocks, parts_from_assembly(asm), c_ref=res.c_ref, length_scale=L)
+    bc = modal_conditions(res.blocks, modes)
+    assert isinstance(bc, BlockConditions)
+    U, c_m = 250.0, L * res.c_ref
+    dt_s = 1.0 / (4 * 12.0)
+    n = int(round(50 / 10.0 / dt_s))
+    h = aeroelastic_response(res.solver, bc, modes, model, velocity=U, density=0.0, c_ref=c_m, dt=dt_s * U / c_m,
+                             n_steps=n, q0dot=np.array([1e-3, 1e-3]), max_inner=2)
+    a = h.arrays()
+    assert np.all(a["Q"] == 0.0)
+    for r, f in enumerate((10.0, 12.0)):
+        mode = matrix_pencil(a["q"][:, r], dt_s, n_modes=1).modes[0]
+        assert mode.frequency_hz == pytest.approx(f, rel=1e-4)
+        assert abs(mode.damping_ratio) < 1e-4
+    # the flow was marched with the surfaces moving: both blocks carry a disturbance
+    for b in res.solver.blocks:
+        assert b.step_count == n and np.abs(b.phi_p).max() > 0.0

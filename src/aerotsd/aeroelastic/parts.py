@@ -27,7 +27,7 @@ from ..grid.sheared import WING
 from ..interp import InfinitePlateSpline
 from ..multiblock.block import to_block, to_global
 from ..structure.errors import ModalDataError
-from ..tsd.boundary import Shape
+from ..tsd.boundary import Shape, SurfaceCondition
 from .coupling import _G, SplinedModes, _unique_nodes
 
 
@@ -240,3 +240,17 @@ def spline_modes_by_parts(model, blocks, parts, *, c_ref: float, length_scale: f
         owners[bm.name] = owner
     return BlockModes(names=[b.name for b in blocks], blocks=out, parts=list(parts), owner=owners,
                       excluded=tuple(exclude))
+
+
+def modal_conditions(blocks, modes: BlockModes):
+    """Surface conditions of the blocks with the splined modes as their shapes (in order) and each
+    block's static slopes (alpha included) from the prepared run (``bm.bc``): one SurfaceCondition
+    for one block, else a BlockConditions."""
+    from ..multiblock.blockset import BlockConditions
+
+    conds = []
+    for bm, sm in zip(blocks, modes.blocks):
+        c = SurfaceCondition(bm.grid, bm.bc.base_up, bm.bc.base_lo, 0.0, sm.shapes)
+        c.base_up, c.base_lo = bm.bc.base_up.copy(), bm.bc.base_lo.copy()
+        conds.append(c)
+    return conds[0] if len(conds) == 1 else BlockConditions(conds)
