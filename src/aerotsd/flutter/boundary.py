@@ -147,8 +147,15 @@ def solve_point(case, base_dir, point, model, *, threads: int | None = None, ver
             from ..atmosphere import isa
 
             rho = isa(point.altitude_m).density_kg_m3
-        prob = FlutterProblem.from_case(case.steady_case(point.mach), model, base_dir=base_dir, density=rho,
-                                        mass_ratio=point.mass_ratio, settings=response_settings(f, point.mach), x0=s.x0)
+        parts = None
+        if s.parts is not None:
+            from ..aeroelastic.parts import parts_from_structure
+
+            parts = parts_from_structure(Path(base_dir or ".") / s.parts)
+        aero_base = base_dir if case.case is None else (Path(base_dir or ".") / case.case).parent
+        prob = FlutterProblem.from_case(case.steady_case(point.mach), model, base_dir=aero_base, density=rho,
+                                        mass_ratio=point.mass_ratio, settings=response_settings(f, point.mach), x0=s.x0,
+                                        parts=parts, length_scale=case.length_scale(), exclude=tuple(s.exclude))
         levels = prob.pseudo_levels
         if log and levels and f.max_inner < levels:
             log(f"M {point.mach:.3f}: warning: max_inner = {f.max_inner} is less than one cycle of the "
@@ -200,10 +207,8 @@ def check_time_steps(case, model, points=None) -> list[str]:
     """Warnings, before any run, for a step the studies call inadequate: a step above 0.6 c_r/U at a
     point's starting speed (``flutter.max_time_step`` raised above its default) or fewer than
     8 steps per period of the highest mode (``flutter.steps_per_period``), each naming the field."""
-    from ..run import build_planform
-
     f = case.flutter
-    c_r = float(build_planform(case.geometry.planform).chord[0])
+    c_r = case.root_chord_m()
     fmax = float(np.max(model.frequencies_hz))
     default_max = type(f).model_fields["max_time_step"].default
     out = []

@@ -44,7 +44,8 @@ from importlib import resources
 
 import numpy as np
 
-from ..aeroelastic.coupling import AeroelasticHistory, SplinedModes, aeroelastic_response, spline_modes
+from ..aeroelastic.coupling import AeroelasticHistory, SplinedModes, aeroelastic_response, block_solvers, spline_modes
+from ..aeroelastic.parts import modal_conditions, spline_modes_by_parts
 from ..tsd.boundary import SurfaceCondition
 from ..tsd.solver import SolverDivergence
 from .identify import IdentificationError, IdentifiedMode, logarithmic_decrement
@@ -322,34 +323,54 @@ class FlutterProblem:
     already converged :class:`~aerotsd.run.RunResult`). ``model`` is the structural
     :class:`~aerotsd.structure.ModalModel` with its damping already set (``with_damping``).
     density in kg/m^3; mass_ratio (optional) only enters the flutter speed index.
+
+    ``parts`` (a list of :class:`~aerotsd.aeroelastic.parts.StructuralPart`): the modes are splined
+    by parts onto every surface of every block of the run (one block or several;
+    :func:`~aerotsd.aeroelastic.parts.spline_modes_by_parts`), ``exclude`` naming parts left without
+    aerodynamic forces; ``length_scale``: metres per case length unit (default 1: the case in
+    metres). Without parts the single wing of a one-block run is splined as one surface (``x0``).
+    ``c_ref`` is the root chord in metres.
     """
 
     def __init__(self, run, model, *, density: float, mass_ratio: float | None = None,
-                 settings: ResponseSettings | None = None, x0: float | None = None):
+                 settings: ResponseSettings | None = None, x0: float | None = None, parts=None,
+                 length_scale: float | None = None, exclude=()):
         self.run = run
         self.solver = run.solver
         self.grid = run.grid
-        self.c_ref = float(run.c_ref)
+        self.length_scale = 1.0 if length_scale is None else float(length_scale)
+        self.c_ref = float(run.c_ref) * self.length_scale
         self.mach = float(run.solver.c.mach)
         self.density = float(density)
         self.mass_ratio = None if mass_ratio is None else float(mass_ratio)
         self.settings = settings or ResponseSettings()
         self.model = model.to_si()
-        if x0 is None:
-            surf = getattr(run, "surface", None)
-            x0 = float(surf.planform.x_le[0]) if surf is not None else 0.0
-        self.modes: SplinedModes = spline_modes(self.model, self.grid, self.c_ref, x0)
-        bc = SurfaceCondition(self.grid, run.bc.base_up, run.bc.base_lo, 0.0, self.modes.shapes)
-        bc.base_up, bc.base_lo = run.bc.base_up.copy(), run.bc.base_lo.copy()   # static slopes, alpha included
-        self.bc = bc
-        self._state = _save_state(self.solver)
         s = self.settings
         m = s.excite_mode - 1
         if not 0 <= m < self.model.n_modes:
             raise ValueError(f"excite_mode: must be in 1..{self.model.n_modes}; got {s.excite_mode}")
-        peak = float(np.max(np.abs(self.model.component("T3")[m])))
+        if parts is not None:
+            self.modes = spline_modes_by_parts(self.model, run.blocks, parts, c_ref=float(run.c_ref),
+                                               length_scale=self.length_scale, exclude=exclude)
+            self.bc = modal_conditions(run.blocks, self.modes)
+            peak = max(float(np.max(np.abs(sm.shapes[m].h))) for sm in self.modes.blocks)   # root chords
+            if peak == 0.0:
+                raise ValueError(f"excite_mode: mode {m + 1} does not move any aerodynamic surface")
+            peak_m = peak * self.c_ref
+        else:
+            if getattr(run, "multiblock", False):
+                raise ValueError("parts: a run of several blocks is splined by parts (structure.parts)")
+            if x0 is None:
+                surf = getattr(run, "surface", None)
+                x0 = float(surf.planform.x_le[0]) if surf is not None else 0.0
+            self.modes: SplinedModes = spline_modes(self.model, self.grid, self.c_ref, x0)
+            bc = SurfaceCondition(self.grid, run.bc.base_up, run.bc.base_lo, 0.0, self.modes.shapes)
+            bc.base_up, bc.base_lo = run.bc.base_up.copy(), run.bc.base_lo.copy()   # static slopes, alpha included
+            self.bc = bc
+            peak_m = float(np.max(np.abs(self.model.component("T3")[m])))
+        self._state = [_save_state(b) for b in block_solvers(self.solver)]
         self.q0dot = np.zeros(self.model.n_modes)
-        self.q0dot[m] = self.model.omegas[m] * s.perturbation * self.c_ref / peak     # 1/s
+        self.q0dot[m] = self.model.omegas[m] * s.perturbation * self.c_ref / peak_m     # 1/s
         self.steady_wall_time_s = float(getattr(run, "stats", {}).get("wall_time_s", 0.0))
 
     @classmethod
@@ -377,7 +398,8 @@ class FlutterProblem:
 
     def restore(self) -> None:
         """Put the saved steady flow state back into the solver."""
-        _restore_state(self.solver, self._state)
+        for b, st in zip(block_solvers(self.solver), self._state):
+            _restore_state(b, st)
 
     def time_step(self, velocity: float, f_estimate: float | None = None) -> tuple[float, float, int]:
         """(dt in c_r/U, dt_s in s, number of steps) for ``velocity`` (m/s); ``f_estimate`` (Hz): the

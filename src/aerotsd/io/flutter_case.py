@@ -64,6 +64,13 @@ class StructureSpec(_Model):
     mass_unit: str = Field("kg", description="mass unit of the modes file")
     x0: float | None = Field(None, description="structural x of the root leading edge, m; default: the "
                                                "planform's (geometry lengths are metres in a flutter case)")
+    parts: str | None = Field(None, description="structure description (aerotsd.structure.assembly YAML, relative "
+                                                "to the case file): the modes are splined by its parts, each onto "
+                                                "its own surface (required with case)")
+    length_scale: float | None = Field(None, gt=0.0, description="metres per length unit of the aerodynamic case "
+                                                                 "(default: the structure description's)")
+    exclude: list[str] = Field([], description="parts left without aerodynamic forces (their surfaces are not in "
+                                               "the case, e.g. the fin of a horizontal-tail-only model)")
 
     @field_validator("source")
     @classmethod
@@ -238,7 +245,11 @@ class Output(_Model):
 
 class FlutterCase(_Model):
     name: str
-    geometry: Geometry
+    geometry: Geometry | None = Field(None, description="one wing (lengths in metres); or give case")
+    case: str | None = Field(None, description="aerodynamic case file of a configuration (relative to this file): "
+                                               "its blocks, interfaces, incidence and steady controls are used, "
+                                               "the Mach number is the point's; lengths in its units "
+                                               "(structure.length_scale metres each); needs structure.parts")
     grid: Grid = Grid()
     block: Block = Block()
     flow: FlutterFlow = FlutterFlow()
@@ -252,6 +263,51 @@ class FlutterCase(_Model):
     @classmethod
     def _name(cls, v):
         return check_name(v)
+
+    @model_validator(mode="after")
+    def _one_configuration(self):
+        if (self.geometry is None) == (self.case is None):
+            raise ValueError("geometry: give geometry (one wing) or case (a configuration file), not both")
+        if self.case is not None and self.structure.parts is None:
+            raise ValueError("structure.parts: required with case (the structure description whose parts are "
+                             "splined onto the case's surfaces)")
+        return self
+
+    def aero_case(self) -> tuple[Case, Path]:
+        """The configuration case file named by ``case`` and its folder."""
+        from .case import load_case
+
+        path = Path(self._base_dir or ".") / self.case
+        try:
+            return load_case(path)
+        except CaseError as exc:
+            raise CaseError(f"case: {exc}") from None
+
+    def length_scale(self) -> float:
+        """Metres per length unit of the aerodynamics: structure.length_scale, else the structure
+        description's, else 1 (a one-wing flutter case is in metres)."""
+        s = self.structure
+        if s.length_scale is not None:
+            return float(s.length_scale)
+        if s.parts is not None:
+            from ..structure.assembly import load_structure
+
+            spec, _ = load_structure(Path(self._base_dir or ".") / s.parts)
+            return float(spec.length_scale)
+        return 1.0
+
+    def root_chord_m(self) -> float:
+        """The reference (root) chord c_r in metres: the wing's, or the configuration case's
+        reference.chord (else its first surface's root chord) times the length scale."""
+        from ..run import build_planform
+
+        if self.geometry is not None:
+            return float(build_planform(self.geometry.planform).chord[0])
+        aero, _ = self.aero_case()
+        from ..run import block_specs
+
+        c = aero.reference.chord or float(build_planform(block_specs(aero)[0].surfaces[0].planform).chord[0])
+        return float(c) * self.length_scale()
 
     def experiment_rows(self) -> list[dict]:
         """Rows of the case's experiment table (none without one); CaseError naming flutter.experiment."""
@@ -302,12 +358,19 @@ class FlutterCase(_Model):
             return f.b_ref
         if f.b_s is not None:
             return f.b_s
-        from ..run import build_planform
-
-        return 0.5 * float(build_planform(self.geometry.planform).chord[0])
+        return 0.5 * self.root_chord_m()
 
     def steady_case(self, mach: float) -> Case:
-        """The :class:`~aerotsd.io.case.Case` of the steady solve at ``mach``."""
+        """The :class:`~aerotsd.io.case.Case` of the steady solve at ``mach``: a configuration case
+        (``case``) at that Mach number, steady, its own steady controls unless ``steady`` is given."""
+        if self.case is not None:
+            aero, _ = self.aero_case()
+            d = aero.model_dump()
+            d["flow"]["mach"] = mach
+            steady = self.steady.model_dump() if "steady" in self.model_fields_set else d["run"]["steady"]
+            d["run"] = dict(kind="steady", steady=steady)
+            d["output"]["plots"] = False
+            return Case.model_validate(d)
         return Case.model_validate(dict(
             name=f"{self.name}_M{mach:.3f}", flow=dict(mach=mach, **self.flow.model_dump()),
             geometry=self.geometry.model_dump(), grid=self.grid.model_dump(), block=self.block.model_dump(),
@@ -329,9 +392,12 @@ def load_flutter_case(path: str | Path) -> tuple[FlutterCase, Path]:
     case._base_dir = folder
     p = Path(path)
     s = case.structure
-    for key, val in (("source", s.source if s.source not in ("cupydo", "agard_plate") else None), ("bdf", s.bdf)):
+    for key, val in (("source", s.source if s.source not in ("cupydo", "agard_plate") else None), ("bdf", s.bdf),
+                     ("parts", s.parts)):
         if val is not None and not (p.parent / val).is_file():
             raise CaseError(f"{p}: invalid flutter case:\n  structure.{key}: file not found: {p.parent / val}")
+    if case.case is not None and not (p.parent / case.case).is_file():
+        raise CaseError(f"{p}: invalid flutter case:\n  case: file not found: {p.parent / case.case}")
     try:
         case.resolved_points()
     except CaseError as exc:
