@@ -271,7 +271,8 @@ class ResponseSettings:
         estimate, if lower).
     max_inner, inner_tol, q_tol, time_order, integrator : passed to ``aeroelastic_response``.
     perturbation : initial velocity of mode ``excite_mode`` (1-based) such that, undamped, its
-        largest normal deflection would reach ``perturbation`` root chords.
+        largest normal deflection (one wing; splined by parts: its largest translation) would reach
+        ``perturbation`` root chords.
     skip_fraction : start of the record left out of the identification (start-up transient).
     extra_order : poles beyond 2 per structural mode in the pencil (aerodynamic lags, transients).
     min_amplitude : smallest normalised modal amplitude accepted as an aeroelastic mode.
@@ -353,10 +354,7 @@ class FlutterProblem:
             self.modes = spline_modes_by_parts(self.model, run.blocks, parts, c_ref=float(run.c_ref),
                                                length_scale=self.length_scale, exclude=exclude)
             self.bc = modal_conditions(run.blocks, self.modes)
-            peak = max(float(np.max(np.abs(sm.shapes[m].h))) for sm in self.modes.blocks)   # root chords
-            if peak == 0.0:
-                raise ValueError(f"excite_mode: mode {m + 1} does not move any aerodynamic surface")
-            peak_m = peak * self.c_ref
+            peak_m = float(np.max(np.linalg.norm(self.model.mode_shapes[m, :, :3], axis=1)))   # largest translation
         else:
             if getattr(run, "multiblock", False):
                 raise ValueError("parts: a run of several blocks is splined by parts (structure.parts)")
@@ -368,6 +366,8 @@ class FlutterProblem:
             bc.base_up, bc.base_lo = run.bc.base_up.copy(), run.bc.base_lo.copy()   # static slopes, alpha included
             self.bc = bc
             peak_m = float(np.max(np.abs(self.model.component("T3")[m])))
+        if peak_m == 0.0:
+            raise ValueError(f"excite_mode: mode {m + 1} has no translation at any node")
         self._state = [_save_state(b) for b in block_solvers(self.solver)]
         self.q0dot = np.zeros(self.model.n_modes)
         self.q0dot[m] = self.model.omegas[m] * s.perturbation * self.c_ref / peak_m     # 1/s

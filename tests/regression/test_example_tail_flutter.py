@@ -1,0 +1,120 @@
+"""The tail's flutter cases (examples/tail/flutter.yaml, flutter_ht_only.yaml) on a coarse grid: the
+case files wire a configuration (the two-block or the one-block case file, modes splined by the
+parts of structure/structure.yaml) into the flutter search, which starts and computes a response.
+
+The modes are two rigid motions on the structure's nodes (the MYSTRAN modes need MYSTRAN; the
+wiring does not): the left horizontal tail on its pivot (10 Hz) and the rudder on its hinge
+(14 Hz), written to a modal HDF5 file the case reads. Asserted: the case files validate and name
+their inputs; one response of each model runs its steps with the structure moving; the combined
+model's rudder mode feels the fin's air loads (a generalised force), the horizontal-tail-only
+model's none at all (exactly zero: the fin is not an aerodynamic surface there, seed), while its
+left tail keeps its generalised-force weights; the mass, damping and stiffness of both models are
+the same.
+"""
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parents[2]
+TAIL = ROOT / "examples" / "tail"
+sys.path.insert(0, str(ROOT / "tests" / "unit"))
+
+
+def _coarse_cases(tmp_path, model_file):
+    for name in ("steady_M090.yaml", "steady_ht_only_M090.yaml"):
+        d = yaml.safe_load((TAIL / name).read_text())
+        for b in d["blocks"]:
+            b["grid"].update(n_chord=8, stretch_x=1.5, stretch_y=1.5, stretch_z=1.5)
+            for s in b["surfaces"]:
+                s["n_span"] = max(2, s["n_span"] // 2)
+        d["run"]["steady"].update(max_iter=40)
+        (tmp_path / name).write_text(yaml.safe_dump(d))
+    out = []
+    for name in ("flutter.yaml", "flutter_ht_only.yaml"):
+        d = yaml.safe_load((TAIL / name).read_text())
+        d["structure"].update(source=str(model_file), parts=str(TAIL / "structure" / "structure.yaml"))
+        d["flutter"].update(steps_per_period=8, periods=1.0, max_inner=2, excite_mode=2)
+        (tmp_path / name).write_text(yaml.safe_dump(d))
+        out.append(tmp_path / name)
+    return out
+
+
+def test_tail_flutter_cases_run_a_response_of_each_model(tmp_path):
+    from test_aeroelastic_parts import _hinge_axis, _pivot, rigid_modes
+
+    from aerotsd.flutter.boundary import load_structure, response_settings
+    from aerotsd.flutter.search import FlutterProblem, response_damping
+    from aerotsd.aeroelastic.parts import parts_from_structure
+    from aerotsd.io.flutter_case import load_flutter_case
+    from aerotsd.run import prepare
+    from aerotsd.structure import write_modal_hdf5
+    from aerotsd.structure.assembly import build_assembly, load_structure as load_assembly
+
+    spec, base = load_assembly(TAIL / "structure" / "structure.yaml")
+    asm = build_assembly(spec, base)
+    # the rudder's hinge from the case geometry (any block grid will do)
+    res0 = prepare(yaml_case(TAIL / "steady_M090.yaml"))
+    vb = res0.blocks[1]
+    e, p0, _ = _hinge_axis(vb, vb.surface("fin"), res0.c_ref)
+    rigid = rigid_modes(asm, [("ht_left", np.array([0.0, 1.0, 0.0]), _pivot(asm, "ht_left_pivot")),
+                              ("rudder", e, p0 * spec.length_scale * res0.c_ref)], freqs=[10.0, 14.0])
+    write_modal_hdf5(rigid, tmp_path / "modes.h5", mode="w")
+    combined, alone = _coarse_cases(tmp_path, tmp_path / "modes.h5")
+    Q, models = {}, {}
+    for path in (combined, alone):
+        case, folder = load_flutter_case(path)
+        assert case.length_scale() == spec.length_scale and case.root_chord_m() == pytest.approx(1.6)
+        model = load_structure(case.structure, folder)
+        pt = case.resolved_points([0.9])[0]
+        prob = FlutterProblem.from_case(case.steady_case(0.9), model, base_dir=folder, density=pt.density,
+                                        settings=response_settings(case.flutter, 0.9),
+                                        parts=parts_from_structure(folder / case.structure.parts),
+                                        length_scale=case.length_scale(), exclude=tuple(case.structure.exclude))
+        smp = response_damping(prob, pt.velocity_guess)
+        a = smp.history.arrays()
+        assert len(a["q"]) == smp.n_steps > 10 and np.abs(a["q"][:, 1]).max() > 0.0
+        Q[path.name], models[path.name] = a["Q"], model
+        assert np.abs(prob.modes.block("horizontal").gaf[0]).max() > 0.0    # the left tail is in the air
+    assert np.abs(Q["flutter.yaml"][:, 1]).max() > 0.0          # the rudder feels the fin's air
+    assert np.all(Q["flutter_ht_only.yaml"][:, 1] == 0.0)       # no fin, no air on the rudder
+    m1, m2 = models.values()
+    assert np.array_equal(m1.generalized_stiffnesses, m2.generalized_stiffnesses)
+    assert np.array_equal(m1.generalized_masses, m2.generalized_masses)
+    assert np.array_equal(m1.damping_ratios, m2.damping_ratios)
+
+
+def yaml_case(path):
+    from aerotsd.io.case import Case
+
+    d = yaml.safe_load(Path(path).read_text())
+    for b in d["blocks"]:
+        b["grid"].update(n_chord=8, stretch_x=1.5, stretch_y=1.5, stretch_z=1.5)
+    return Case.model_validate(d)
+
+
+def test_tail_flutter_case_errors_name_the_field(tmp_path):
+    from aerotsd.io.case import CaseError
+    from aerotsd.io.flutter_case import load_flutter_case
+
+    d = yaml.safe_load((TAIL / "flutter.yaml").read_text())
+    d["structure"]["source"] = str(tmp_path / "modes.h5")
+    (tmp_path / "modes.h5").write_bytes(b"")
+    d["structure"]["parts"] = str(TAIL / "structure" / "structure.yaml")
+    d["case"] = "missing.yaml"
+    (tmp_path / "f.yaml").write_text(yaml.safe_dump(d))
+    with pytest.raises(CaseError, match="case: file not found"):
+        load_flutter_case(tmp_path / "f.yaml")
+    d["case"] = str(TAIL / "steady_M090.yaml")
+    del d["structure"]["parts"]
+    (tmp_path / "f.yaml").write_text(yaml.safe_dump(d))
+    with pytest.raises(CaseError, match="structure.parts: required with case"):
+        load_flutter_case(tmp_path / "f.yaml")
+    d["structure"]["parts"] = str(TAIL / "structure" / "structure.yaml")
+    d["geometry"] = {"planform": "agard445", "section": "NACA 65A004"}
+    (tmp_path / "f.yaml").write_text(yaml.safe_dump(d))
+    with pytest.raises(CaseError, match="geometry: give geometry .* or case"):
+        load_flutter_case(tmp_path / "f.yaml")
