@@ -5,8 +5,8 @@
 # the 29 MYSTRAN modes of structure/ (python make_structure.py writes structure/modes.h5) are splined
 # by the parts of structure/structure.yaml, each onto its own surface (README.md).
 # The same structure, mass, damping and stiffness as flutter.yaml; the fin, rudder and vertical
-# fuselage plate move but have no aerodynamic forces (seed). The speed brackets start at the seed's
-# flutter points (1294.0 KEAS at M = 0.90, 1365.9 KEAS at M = 0.95); ours is another structure.
+# fuselage plate move but have no aerodynamic forces (seed). The
+# flutter speeds are of our structure, not the seed's (README.md).
 name: tail_ht_only_flutter
 case: steady_ht_only_M090.yaml
 structure:
@@ -15,11 +15,14 @@ structure:
   structural_g: 0.0
   exclude: [vfus, fin, rudder]       # no vertical block: the fin and its fuselage plate carry no air loads
 flutter:
+  # the bracket starts at 200 m/s (389 KEAS): on a coarse grid our tail's damping changes sign between
+  # 175 and 200 m/s (combined) and 150 and 200 m/s (horizontal tail only) at M = 0.90 (README.md); the
+  # seed's 1294.0 KEAS (M = 0.90) and 1365.9 KEAS (M = 0.95) are for its own, unpublished structure
   points:
-    - {mach: 0.85, density: 1.225, velocity_guess: 665.7}
-    - {mach: 0.90, density: 1.225, velocity_guess: 665.7}   # 1294.0 KEAS
-    - {mach: 0.95, density: 1.225, velocity_guess: 702.7}   # 1365.9 KEAS
-  steps_per_period: 12   # of the highest mode kept (102.4 Hz): dt_s = 0.81 ms, dt = 0.34 c_r/U at 666 m/s
+    - {mach: 0.85, density: 1.225, velocity_guess: 200.0}
+    - {mach: 0.90, density: 1.225, velocity_guess: 200.0}
+    - {mach: 0.95, density: 1.225, velocity_guess: 200.0}
+  steps_per_period: 12   # of the highest mode kept (102.4 Hz): dt_s = 0.81 ms, dt = 0.10 c_r/U at 200 m/s
   periods: 3.0           # of the lowest mode (10.2 Hz): 362 steps per response
   max_inner: 12
   excite_mode: 3         # the horizontal tails' antisymmetric bending with rotation on the pivots

@@ -118,6 +118,11 @@ def _flutter(args) -> int:
         raise ValueError(f"--workers: must be >= 1; got {args.workers}")
     case, base = load_flutter_case(args.case)
     case.resolved_points(args.mach)     # a --mach that is not a point of the case: error before any work
+    if case.case is not None and (args.aero == "dlm" or args.vtk):
+        from .io.case import CaseError
+
+        raise CaseError(f"{'--aero dlm' if args.aero == 'dlm' else '--vtk'}: takes a one-wing flutter case "
+                        f"(geometry); {args.case} is a configuration (case: {case.case})")
     out = Path(args.output) if args.output else Path(case.name)
     check_output_folder(out, need_bytes=2**20)
     t0 = time.perf_counter()
