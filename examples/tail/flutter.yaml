@@ -1,13 +1,16 @@
-# Horizontal + vertical tail (seed section III.B, Figs. 15-18): flutter of the combined model from
-# coupled time responses at constant Mach number, the dynamic pressure varied (the density held at
-# its sea-level value, the speed varied: the equivalent air speed is the true one, KEAS in the
-# outputs). The aerodynamics are the two-block case steady_M090.yaml at each point's Mach number;
-# the 29 MYSTRAN modes of structure/ (python make_structure.py writes structure/modes.h5) are splined
-# by the parts of structure/structure.yaml, each onto its own surface (README.md).
-# The horizontal-tail-only model: flutter_ht_only.yaml. The
-# flutter speeds are of our structure, not the seed's (README.md).
+# Horizontal + vertical tail (seed section III.B, Figs. 15-18): flutter from coupled time responses
+# at constant Mach number, the dynamic pressure varied (the density held at its sea-level value, the
+# speed varied: the equivalent air speed is the true one, KEAS in the outputs), for two models of one
+# structure: the combined model (the two-block case steady_M090.yaml at each point's Mach number) and
+# the horizontal-tail-only model (the one-block steady_ht_only_M090.yaml), whose fin, rudder and
+# vertical fuselage plate move in the same modes (same mass, damping and stiffness) but carry no
+# aerodynamic forces (seed). The 29 MYSTRAN modes of structure/ (python make_structure.py writes
+# structure/modes.h5) are splined by the parts of structure/structure.yaml, each onto its own surface
+# (README.md). Outputs: OUTDIR/combined/ and OUTDIR/ht_only/.
 name: tail_flutter
-case: steady_M090.yaml
+models:
+  - {name: combined, case: steady_M090.yaml}
+  - {name: ht_only, case: steady_ht_only_M090.yaml, exclude: [vfus, fin, rudder]}
 structure:
   source: structure/modes.h5
   parts: structure/structure.yaml     # length_scale 1.6 m per root chord from there
@@ -21,7 +24,7 @@ flutter:
     - {mach: 0.90, density: 1.225, velocity_guess: 200.0}
     - {mach: 0.95, density: 1.225, velocity_guess: 200.0}
   steps_per_period: 12   # of the highest mode kept (102.4 Hz): dt_s = 0.81 ms, dt = 0.10 c_r/U at 200 m/s
-  periods: 3.0           # of the lowest mode (10.2 Hz): 362 steps per response
+  periods: 3.0           # of the lowest mode (10.2 Hz): 361 steps per response
   max_inner: 12
   excite_mode: 3         # the horizontal tails' antisymmetric bending with rotation on the pivots
 output:

@@ -118,11 +118,11 @@ def _flutter(args) -> int:
         raise ValueError(f"--workers: must be >= 1; got {args.workers}")
     case, base = load_flutter_case(args.case)
     case.resolved_points(args.mach)     # a --mach that is not a point of the case: error before any work
-    if case.case is not None and (args.aero == "dlm" or args.vtk):
+    if (case.case is not None or case.models is not None) and (args.aero == "dlm" or args.vtk):
         from .io.case import CaseError
 
         raise CaseError(f"{'--aero dlm' if args.aero == 'dlm' else '--vtk'}: takes a one-wing flutter case "
-                        f"(geometry); {args.case} is a configuration (case: {case.case})")
+                        f"(geometry); {args.case} is a configuration (case or models)")
     out = Path(args.output) if args.output else Path(case.name)
     check_output_folder(out, need_bytes=2**20)
     t0 = time.perf_counter()
@@ -161,7 +161,9 @@ def _flutter(args) -> int:
     failed = [p for p in pts if p.status != "ok"]
     if not args.quiet:
         h5 = "flutter_dlm.h5" if args.aero == "dlm" else "flutter.h5"
-        print(f"wrote {out / 'flutter_boundary.csv'}, {out / h5} ({time.perf_counter() - t0:.0f} s)")
+        dirs = [out / name for name, _ in case.model_cases()] if case.models is not None else [out]
+        files = ", ".join(f"{d / 'flutter_boundary.csv'}, {d / h5}" for d in dirs)
+        print(f"wrote {files} ({time.perf_counter() - t0:.0f} s)")
     if failed:
         print(f"error: {len(failed)} of {len(pts)} flutter point(s) failed: "
               + "; ".join(f"M {p.mach}: {p.message}" for p in failed), file=sys.stderr)

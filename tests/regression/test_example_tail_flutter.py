@@ -1,6 +1,7 @@
-"""The tail's flutter cases (examples/tail/flutter.yaml, flutter_ht_only.yaml) on a coarse grid: the
-case files wire a configuration (the two-block or the one-block case file, modes splined by the
-parts of structure/structure.yaml) into the flutter search, which starts and computes a response.
+"""The tail's flutter case (examples/tail/flutter.yaml: the combined and the horizontal-tail-only
+models) on a coarse grid: the case file wires each configuration (the two-block or the one-block
+case file, modes splined by the parts of structure/structure.yaml) into the flutter search, which
+starts and computes a response of each.
 
 The modes are two rigid motions on the structure's nodes (the MYSTRAN modes need MYSTRAN; the
 wiring does not): the left horizontal tail on its pivot (10 Hz) and the rudder on its hinge
@@ -33,14 +34,11 @@ def _coarse_cases(tmp_path, model_file):
                 s["n_span"] = max(2, s["n_span"] // 2)
         d["run"]["steady"].update(max_iter=40)
         (tmp_path / name).write_text(yaml.safe_dump(d))
-    out = []
-    for name in ("flutter.yaml", "flutter_ht_only.yaml"):
-        d = yaml.safe_load((TAIL / name).read_text())
-        d["structure"].update(source=str(model_file), parts=str(TAIL / "structure" / "structure.yaml"))
-        d["flutter"].update(steps_per_period=8, periods=1.0, max_inner=2, excite_mode=2)
-        (tmp_path / name).write_text(yaml.safe_dump(d))
-        out.append(tmp_path / name)
-    return out
+    d = yaml.safe_load((TAIL / "flutter.yaml").read_text())
+    d["structure"].update(source=str(model_file), parts=str(TAIL / "structure" / "structure.yaml"))
+    d["flutter"].update(steps_per_period=8, periods=1.0, max_inner=2, excite_mode=2)
+    (tmp_path / "flutter.yaml").write_text(yaml.safe_dump(d))
+    return tmp_path / "flutter.yaml"
 
 
 def test_tail_flutter_cases_run_a_response_of_each_model(tmp_path):
@@ -63,10 +61,10 @@ def test_tail_flutter_cases_run_a_response_of_each_model(tmp_path):
     rigid = rigid_modes(asm, [("ht_left", np.array([0.0, 1.0, 0.0]), _pivot(asm, "ht_left_pivot")),
                               ("rudder", e, p0 * spec.length_scale * res0.c_ref)], freqs=[10.0, 14.0])
     write_modal_hdf5(rigid, tmp_path / "modes.h5", mode="w")
-    combined, alone = _coarse_cases(tmp_path, tmp_path / "modes.h5")
+    top, folder = load_flutter_case(_coarse_cases(tmp_path, tmp_path / "modes.h5"))
+    assert [n for n, _ in top.model_cases()] == ["combined", "ht_only"]
     Q, models = {}, {}
-    for path in (combined, alone):
-        case, folder = load_flutter_case(path)
+    for name, case in top.model_cases():
         assert case.length_scale() == spec.length_scale and case.root_chord_m() == pytest.approx(1.6)
         model = load_structure(case.structure, folder)
         pt = case.resolved_points([0.9])[0]
@@ -77,10 +75,10 @@ def test_tail_flutter_cases_run_a_response_of_each_model(tmp_path):
         smp = response_damping(prob, pt.velocity_guess)
         a = smp.history.arrays()
         assert len(a["q"]) == smp.n_steps > 10 and np.abs(a["q"][:, 1]).max() > 0.0
-        Q[path.name], models[path.name] = a["Q"], model
+        Q[name], models[name] = a["Q"], model
         assert np.abs(prob.modes.block("horizontal").gaf[0]).max() > 0.0    # the left tail is in the air
-    assert np.abs(Q["flutter.yaml"][:, 1]).max() > 0.0          # the rudder feels the fin's air
-    assert np.all(Q["flutter_ht_only.yaml"][:, 1] == 0.0)       # no fin, no air on the rudder
+    assert np.abs(Q["combined"][:, 1]).max() > 0.0          # the rudder feels the fin's air
+    assert np.all(Q["ht_only"][:, 1] == 0.0)                # no fin, no air on the rudder
     m1, m2 = models.values()
     assert np.array_equal(m1.generalized_stiffnesses, m2.generalized_stiffnesses)
     assert np.array_equal(m1.generalized_masses, m2.generalized_masses)
@@ -96,6 +94,33 @@ def yaml_case(path):
     return Case.model_validate(d)
 
 
+def test_tail_flutter_command_writes_both_models(tmp_path):
+    """`aerotsd flutter flutter.yaml -o OUT --mach 0.9` on the coarse copy: two responses per model
+    (one bracket step), then the outputs of each model in its folder (the search stops without a
+    zero crossing on these rigid modes: exit status 3, the points written as failed)."""
+    from test_aeroelastic_parts import _pivot, rigid_modes
+
+    from aerotsd.cli import main
+    from aerotsd.flutter.boundary import read_boundary_csv
+    from aerotsd.structure import write_modal_hdf5
+    from aerotsd.structure.assembly import build_assembly, load_structure as load_assembly
+
+    spec, base = load_assembly(TAIL / "structure" / "structure.yaml")
+    asm = build_assembly(spec, base)
+    write_modal_hdf5(rigid_modes(asm, [("ht_left", np.array([0.0, 1.0, 0.0]), _pivot(asm, "ht_left_pivot"))]),
+                     tmp_path / "modes.h5", mode="w")
+    path = _coarse_cases(tmp_path, tmp_path / "modes.h5")
+    d = yaml.safe_load(path.read_text())
+    d["flutter"].update(excite_mode=1, max_bracket=1, max_samples=2)
+    path.write_text(yaml.safe_dump(d))
+    rc = main(["flutter", str(path), "-o", str(tmp_path / "out"), "--mach", "0.9", "-q"])
+    assert rc in (0, 3)
+    for m in ("combined", "ht_only"):
+        rows = read_boundary_csv(tmp_path / "out" / m / "flutter_boundary.csv")
+        assert len(rows) == 1 and rows[0]["mach"] == pytest.approx(0.9)
+        assert (tmp_path / "out" / m / "flutter.h5").is_file()
+
+
 def test_tail_flutter_case_errors_name_the_field(tmp_path):
     from aerotsd.io.case import CaseError
     from aerotsd.io.flutter_case import load_flutter_case
@@ -104,17 +129,25 @@ def test_tail_flutter_case_errors_name_the_field(tmp_path):
     d["structure"]["source"] = str(tmp_path / "modes.h5")
     (tmp_path / "modes.h5").write_bytes(b"")
     d["structure"]["parts"] = str(TAIL / "structure" / "structure.yaml")
-    d["case"] = "missing.yaml"
-    (tmp_path / "f.yaml").write_text(yaml.safe_dump(d))
-    with pytest.raises(CaseError, match="case: file not found"):
-        load_flutter_case(tmp_path / "f.yaml")
-    d["case"] = str(TAIL / "steady_M090.yaml")
-    del d["structure"]["parts"]
-    (tmp_path / "f.yaml").write_text(yaml.safe_dump(d))
-    with pytest.raises(CaseError, match="structure.parts: required with case"):
-        load_flutter_case(tmp_path / "f.yaml")
-    d["structure"]["parts"] = str(TAIL / "structure" / "structure.yaml")
-    d["geometry"] = {"planform": "agard445", "section": "NACA 65A004"}
-    (tmp_path / "f.yaml").write_text(yaml.safe_dump(d))
+    d["models"][1]["case"] = "missing.yaml"
+    d["models"][0]["case"] = str(TAIL / "steady_M090.yaml")
+
+    def load(dd):
+        (tmp_path / "f.yaml").write_text(yaml.safe_dump(dd))
+        return load_flutter_case(tmp_path / "f.yaml")
+    with pytest.raises(CaseError, match="models.ht_only.case: file not found"):
+        load(d)
+    d["models"][1]["case"] = str(TAIL / "steady_ht_only_M090.yaml")
+    load(d)
+    with pytest.raises(CaseError, match="models: needs distinct model names"):
+        load({**d, "models": [d["models"][0], d["models"][0]]})
+    with pytest.raises(CaseError, match="models: each model gives its case"):
+        load({**d, "case": str(TAIL / "steady_M090.yaml")})
+    with pytest.raises(CaseError, match="structure.parts: required with models"):
+        load({**d, "structure": {k: v for k, v in d["structure"].items() if k != "parts"}})
+    one = {k: v for k, v in d.items() if k != "models"}
     with pytest.raises(CaseError, match="geometry: give geometry .* or case"):
-        load_flutter_case(tmp_path / "f.yaml")
+        load(one)
+    with pytest.raises(CaseError, match="structure.parts: required with case"):
+        load({**one, "case": str(TAIL / "steady_M090.yaml"),
+              "structure": {k: v for k, v in d["structure"].items() if k != "parts"}})

@@ -343,8 +343,15 @@ def run_flutter_case(case, base_dir, outdir, *, mach: list[float] | None = None,
     (interrupted) run of the same case instead of recomputing them. ``scheduler``: address of a
     Dask scheduler (``tcp://host:8786``): the points run as tasks on its workers instead of local
     processes (``workers`` is then unused; case, structure files and ``outdir`` must be at the same
-    paths on the workers, e.g. a shared file system, for checkpoints to be kept).
+    paths on the workers, e.g. a shared file system, for checkpoints to be kept). A case with
+    ``models`` runs each model in turn into ``outdir/<model name>/`` and returns all their points.
     """
+    if case.models is not None:            # several models of one structure: one after the other
+        out = []
+        for name, mc in case.model_cases():
+            out += run_flutter_case(mc, base_dir, Path(outdir) / name, mach=mach, workers=workers, verbose=verbose,
+                                    resume=resume, scheduler=scheduler, progress=progress)
+        return out
     points = case.resolved_points(mach)
     model = load_structure(case.structure, base_dir)
     for msg in check_time_steps(case, model, points):      # also when quiet: before any work

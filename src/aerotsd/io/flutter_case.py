@@ -18,7 +18,7 @@ from pydantic import Field, PrivateAttr, field_validator, model_validator
 from .case import (Block, Case, CaseError, Coefficients, Geometry, Grid, SteadyRun, _Model, check_name,
                    read_case_file)
 
-__all__ = ["FlutterCase", "FlutterFlow", "StructureSpec", "PlateSpec", "FlutterSpec", "FlutterPointSpec",
+__all__ = ["FlutterCase", "FlutterFlow", "ModelSpec", "StructureSpec", "PlateSpec", "FlutterSpec", "FlutterPointSpec",
            "load_flutter_case", "flutter_case_to_yaml", "CaseError"]
 
 _MODE_FILE_SUFFIXES = (".h5", ".hdf5", ".csv", ".f06")
@@ -243,6 +243,20 @@ class Output(_Model):
     title: str | None = Field(None, description="title of the boundary plot (default: the case name)")
 
 
+class ModelSpec(_Model):
+    """One aeroelastic model of a flutter case with several: its configuration case file and the
+    parts it leaves without aerodynamic forces; the structure (modes, damping) is the case's."""
+
+    name: str = Field(description="model name (its output folder under OUTDIR)")
+    case: str = Field(description="aerodynamic case file of the model (relative to the flutter case file)")
+    exclude: list[str] = Field([], description="parts left without aerodynamic forces (replaces structure.exclude)")
+
+    @field_validator("name")
+    @classmethod
+    def _name(cls, v):
+        return check_name(v)
+
+
 class FlutterCase(_Model):
     name: str
     geometry: Geometry | None = Field(None, description="one wing (lengths in metres); or give case")
@@ -256,6 +270,10 @@ class FlutterCase(_Model):
     steady: SteadyRun = SteadyRun()
     structure: StructureSpec = StructureSpec()
     flutter: FlutterSpec
+    models: list[ModelSpec] | None = Field(None, description="several models of one structure (e.g. a combined "
+                                                             "tail and its horizontal tail alone), each with its "
+                                                             "case file; searched one after the other, outputs in "
+                                                             "OUTDIR/<model name>/")
     output: Output = Output()
     _base_dir: Path | None = PrivateAttr(None)
 
@@ -266,12 +284,34 @@ class FlutterCase(_Model):
 
     @model_validator(mode="after")
     def _one_configuration(self):
+        if self.models is not None:
+            if self.geometry is not None or self.case is not None:
+                raise ValueError("models: each model gives its case; no geometry or case beside models")
+            names = [m.name for m in self.models]
+            if not names or len(set(names)) != len(names):
+                raise ValueError(f"models: needs distinct model names; got {names}")
+            if self.structure.parts is None:
+                raise ValueError("structure.parts: required with models (the structure description whose parts "
+                                 "are splined onto each model's surfaces)")
+            return self
         if (self.geometry is None) == (self.case is None):
             raise ValueError("geometry: give geometry (one wing) or case (a configuration file), not both")
         if self.case is not None and self.structure.parts is None:
             raise ValueError("structure.parts: required with case (the structure description whose parts are "
                              "splined onto the case's surfaces)")
         return self
+
+    def model_cases(self) -> list[tuple[str, "FlutterCase"]]:
+        """(model name, the one-model flutter case) of every model; a case without models is its own."""
+        if self.models is None:
+            return [(self.name, self)]
+        out = []
+        for m in self.models:
+            c = self.model_copy(update=dict(name=f"{self.name}_{m.name}", case=m.case, models=None,
+                                            structure=self.structure.model_copy(update=dict(exclude=list(m.exclude)))))
+            c._base_dir = self._base_dir
+            out.append((m.name, c))
+        return out
 
     def aero_case(self) -> tuple[Case, Path]:
         """The configuration case file named by ``case`` and its folder."""
@@ -396,8 +436,10 @@ def load_flutter_case(path: str | Path) -> tuple[FlutterCase, Path]:
                      ("parts", s.parts)):
         if val is not None and not (p.parent / val).is_file():
             raise CaseError(f"{p}: invalid flutter case:\n  structure.{key}: file not found: {p.parent / val}")
-    if case.case is not None and not (p.parent / case.case).is_file():
-        raise CaseError(f"{p}: invalid flutter case:\n  case: file not found: {p.parent / case.case}")
+    where = [("case", case.case)] + [(f"models.{m.name}.case", m.case) for m in case.models or []]
+    for key, val in where:
+        if val is not None and not (p.parent / val).is_file():
+            raise CaseError(f"{p}: invalid flutter case:\n  {key}: file not found: {p.parent / val}")
     try:
         case.resolved_points()
     except CaseError as exc:
