@@ -5,7 +5,9 @@
 Writes OUTDIR/tail_structure.bdf (+ tail_structure_parts.yaml, node ids of every part), and with
 MYSTRAN OUTDIR/modes.h5 (the same as `aerotsd modes tail_structure.bdf -n 29 -o modes.h5`),
 OUTDIR/modes.csv (frequency, symmetry by the horizontal tails), structure_vs_aero.png (Fig. 15) and
-mode-shape figures (Figs. 16-17). Every number of the tail lives in structure/structure.yaml.
+mode-shape figures (Figs. 16-17) on the structure (modes_*.png) and splined by parts onto the
+aerodynamic surfaces (splined_*.png; alone, from an existing modes.h5: --splined-only). Every number
+of the tail lives in structure/structure.yaml.
 """
 
 from __future__ import annotations
@@ -46,14 +48,48 @@ def aero_points(case_path) -> dict:
     return out
 
 
+def splined_figures(model, sym, structure_path, out: Path) -> list[Path]:
+    """Figs. 16-17 on the aerodynamic surfaces: the first six antisymmetric and symmetric modes
+    splined by parts onto the case's blocks (aerotsd.aeroelastic.parts)."""
+    from aerotsd.aeroelastic.parts import parts_from_structure, spline_modes_by_parts
+    from aerotsd.io.case import load_case
+    from aerotsd.plotting.structure import plot_splined_modes
+    from aerotsd.run import prepare
+
+    spec, base = load_structure(structure_path)
+    case, cbase = load_case(base / spec.case)
+    res = prepare(case, cbase)
+    bm = spline_modes_by_parts(model, res.blocks, parts_from_structure(structure_path), c_ref=res.c_ref,
+                               length_scale=spec.length_scale)
+    paths = []
+    for kind in ("antisymmetric", "symmetric"):
+        modes = [k for k, s in enumerate(sym) if s.kind == kind][:6]
+        paths.append(plot_splined_modes(res.blocks, bm, model.frequencies_hz, modes, out / f"splined_{kind}.png",
+                                        length=spec.length_scale * res.c_ref, labels=[sym[k].kind for k in modes],
+                                        title=f"{kind} modes splined by parts onto the aerodynamic surfaces"))
+    return paths
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("-s", "--structure", default=str(HERE / "structure" / "structure.yaml"))
     ap.add_argument("-o", "--outdir", default=str(HERE / "structure"))
     ap.add_argument("--no-solve", action="store_true")
+    ap.add_argument("--splined-only", action="store_true", help="only the splined-mode figures, from OUTDIR/modes.h5")
     args = ap.parse_args(argv)
     out = Path(args.outdir)
     out.mkdir(parents=True, exist_ok=True)
+    if args.splined_only:
+        from aerotsd.structure import read_modal_hdf5
+        from aerotsd.structure.symmetry import classify_symmetry
+
+        spec, base = load_structure(args.structure)
+        asm = build_assembly(spec, base)
+        model = read_modal_hdf5(out / "modes.h5")
+        sym = classify_symmetry(model, asm.part_nodes["ht_left"], asm.part_nodes["ht_right"])
+        for p in splined_figures(model, sym, Path(args.structure), out):
+            print(f"wrote {p}")
+        return 0
     spec, base = load_structure(args.structure)
     asm = build_assembly(spec, base)
     deck = asm.write_bdf(out / "tail_structure.bdf", title="TAIL: HORIZONTAL AND VERTICAL TAILS, FUSELAGE PLATES")
@@ -97,6 +133,7 @@ def main(argv=None) -> int:
             modes = [k for k, s in enumerate(sym) if s.kind == kind][:6]
             plot_mode_shapes(model, asm, modes, out / f"modes_{kind}.png",
                              title=f"{kind} modes (by the horizontal tails)", labels=[sym[k].kind for k in modes])
+        splined_figures(model, sym, Path(args.structure), out)
     (out / "summary.json").write_text(json.dumps(summary, indent=1))
     print(json.dumps(summary, indent=1))
     return 0
