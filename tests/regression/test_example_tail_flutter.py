@@ -10,7 +10,8 @@ their inputs; one response of each model runs its steps with the structure movin
 model's rudder mode feels the fin's air loads (a generalised force), the horizontal-tail-only
 model's none at all (exactly zero: the fin is not an aerodynamic surface there, seed), while its
 left tail keeps its generalised-force weights; the mass, damping and stiffness of both models are
-the same.
+the same; a second response of the combined model from the restored state of both blocks repeats the
+first bit for bit (the search and --resume rely on it).
 """
 
 import sys
@@ -76,6 +77,9 @@ def test_tail_flutter_cases_run_a_response_of_each_model(tmp_path):
         a = smp.history.arrays()
         assert len(a["q"]) == smp.n_steps > 10 and np.abs(a["q"][:, 1]).max() > 0.0
         Q[name], models[name] = a["Q"], model
+        if name == "combined":      # every block's flow state is restored: the same response again, bit for bit
+            again = prob.response(pt.velocity_guess).arrays()
+            assert np.array_equal(again["q"], a["q"]) and np.array_equal(again["Q"], a["Q"])
         assert np.abs(prob.modes.block("horizontal").gaf[0]).max() > 0.0    # the left tail is in the air
     assert np.abs(Q["combined"][:, 1]).max() > 0.0          # the rudder feels the fin's air
     assert np.all(Q["ht_only"][:, 1] == 0.0)                # no fin, no air on the rudder
