@@ -187,7 +187,7 @@ def test_rotated_all_moving_wing_is_angle_of_attack_and_hinge_moment():
 
 
 def test_example_tail_geometry_and_continuous_lattice():
-    """The example's panels have the seed's parameters (aspect ratios as defined in the YAML,
+    """The example's panels have the seed's parameters (aspect ratios by the full-span formula, as the TSD tail's,
     taper, leading-edge sweeps, fin root 0.33 ahead) to 1e-6, and every shared edge (tail root /
     plate edge, plate halves on y = 0, vertical plate top / fin root) has coinciding box edges; a fin root with 5 boxes on the plate's 8 is reported."""
     panels, g = _tail()
@@ -196,7 +196,7 @@ def test_example_tail_geometry_and_continuous_lattice():
     s_ht = 2 * ht.area
     b_ht = 2 * ht.span_length
     assert b_ht**2 / s_ht == pytest.approx(2.42, rel=1e-6)
-    assert fin.span_length**2 / fin.area == pytest.approx(2.63, rel=1e-6)
+    assert (2 * fin.span_length)**2 / (2 * fin.area) == pytest.approx(2.63, rel=1e-6)   # full-span formula
     assert ht.tip_chord / ht.root_chord == pytest.approx(0.20) and fin.tip_chord / fin.root_chord == pytest.approx(0.30)
     assert np.degrees(np.arctan2(ht.tip_le[0] - ht.root_le[0], ht.span_length)) == pytest.approx(45.0, abs=1e-4)
     assert np.degrees(np.arctan2(fin.tip_le[0] - fin.root_le[0], fin.span_length)) == pytest.approx(43.0, abs=1e-4)
