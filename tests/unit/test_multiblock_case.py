@@ -101,9 +101,11 @@ def test_bad_layouts_are_errors_naming_block_and_face(mutate, message):
 
 def test_example_tail_cases_validate():
     from pathlib import Path
+    from aerotsd.io.flutter_case import FlutterCase
     root = Path(__file__).resolve().parents[2] / "examples" / "tail"
     for p in sorted(root.glob("*.yaml")):
-        Case.model_validate(yaml.safe_load(p.read_text()))
+        d = yaml.safe_load(p.read_text())
+        (FlutterCase if "models" in d else Case).model_validate(d)
 
 
 def test_interface_faces_must_face_each_other():
