@@ -70,6 +70,9 @@ class RunResult:
     surface_loads: dict | None = None   # SurfaceLoads of every surface (steady)
     error: str | None = None
     stats: dict = field(default_factory=dict)
+    pivots: dict = field(default_factory=dict)   # pivot x (block coordinates) of each all-moving surface
+    conditions: object = None           # SurfaceCondition (one block) or BlockConditions
+    control_shapes: dict = field(default_factory=dict)   # (block, surface, control) -> Shape, for hinge moments
 
     # the one-block view (single-wing cases, the flutter chain)
     @property
@@ -477,8 +480,10 @@ def surface_loads(res: RunResult, block_loads: list[Loads]) -> dict:
             hinge = None if pv is None else float(np.sum(d * (-(x[:, cols] - pv))))
             ctr = {}
             for c in ps.surface.control_surfaces:
-                sh = surface_shape(bm, ps, c_ref, "control", control=c.name)
-                ctr[c.name] = float(np.sum(d * sh.h[:, cols]))
+                key = (bm.name, ps.name, c.name)
+                if key not in res.control_shapes:     # built once: forced runs call this every step
+                    res.control_shapes[key] = surface_shape(bm, ps, c_ref, "control", control=c.name)
+                ctr[c.name] = float(np.sum(d * res.control_shapes[key].h[:, cols]))
             eta = np.abs(g.y[cols] * c_ref - ps.y_root) / ps.span
             cn = np.sum(dcp[:, cols] * g.dxi[:, None], axis=0)
             out[ps.name] = SurfaceLoads(name=ps.name, block=bm.name, cols=cols, eta=eta, xc=g.xi[sl],

@@ -402,11 +402,6 @@ class Interface:
             a = np.concatenate((a, rows) if hi else (rows, a), axis=pos)
         return a
 
-    relax = 1.0     # ghost update g <- g + relax (interpolated - g)
-
     def exchange(self) -> None:
         new = self.transfer(self._extend(face_values(self.donor, self.donor_face)))
-        old = self.receiver.ghost[self.face]
-        if self.relax != 1.0 and old is not None:
-            new = np.where(self.transfer.mask, old + self.relax * (new - old), new)
         self.receiver.set_ghost(self.face, new, self.transfer.mask)
