@@ -11,7 +11,10 @@ interface plane 0.16 root chords above the wing, joined to a second block above 
    one way, 526 the other.
 
 Bounds (issue): CL within 0.5 %, Cp within 1 % of the peak suction, of the single block on the
-same lower grid. The split changes the discretisation only through the interpolated ghost
+same lower grid; the first-harmonic lift of the pitching wing (M = 0.9, k = 0.2) within 1 % and
+1 deg. Measured: split M = 0.5 CL +0.011 %, Cp 0.19 %; M = 0.9 +0.19 %, 0.39 %; crossing M = 0.5
++0.29 %, 0.34 %; crossing M = 0.9 +1.66 %, 1.95 % and both pitching comparisons (about 1.9 %)
+are not met (expected failures below, with what was tried). The split changes the discretisation only through the interpolated ghost
 planes (cubic, O(h^3) in the donor spacing: about 0.1 % at these spacings) and the other grid
 above the plane; the interface plane is put on a face of the single block's grid so that the
 cells below it are the same. Coarse grids (16 x 8 wing cells) keep the default-suite runs short;
