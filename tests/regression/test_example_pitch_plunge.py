@@ -17,6 +17,7 @@ def _study():
     return mod
 
 
+@pytest.mark.slow      # 122 s: the default run keeps under 15 min (the general path runs there in test_example_tail_flutter)
 def test_pitch_plunge_coarse_flutter(tmp_path):
     """Coarse grid (12 x 5 wing cells), default step bound, started 1 % below the coarse grid's
     flutter speed (COARSE_SPEED, README study) with a 2 % bracket step (three responses). Asserted: a flutter point between the in-vacuo
