@@ -28,6 +28,7 @@ def _case(tmp_path):
     return p
 
 
+@pytest.mark.slow      # 118 s (a local Dask cluster): the default run keeps under 15 minutes
 def test_cluster_run_matches_the_local_run(tmp_path, capsys):
     # the same two points as tasks on two worker processes: the same flutter points to the last
     # bit (the computation is deterministic and does not depend on the process it runs in), and
