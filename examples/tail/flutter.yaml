@@ -20,12 +20,17 @@ flutter:
   # 175 and 200 m/s (combined) and 150 and 200 m/s (horizontal tail only) at M = 0.90 (README.md); the
   # seed's 1294.0 KEAS (M = 0.90) and 1365.9 KEAS (M = 0.95) are for its own, unpublished structure
   points:
+    - {mach: 0.50, density: 1.225, velocity_guess: 200.0}
+    - {mach: 0.70, density: 1.225, velocity_guess: 200.0}
     - {mach: 0.85, density: 1.225, velocity_guess: 200.0}
     - {mach: 0.90, density: 1.225, velocity_guess: 200.0}
     - {mach: 0.95, density: 1.225, velocity_guess: 200.0}
   steps_per_period: 12   # of the highest mode kept (102.4 Hz): dt_s = 0.81 ms, dt = 0.10 c_r/U at 200 m/s
   periods: 3.0           # of the lowest mode (10.2 Hz): 361 steps per response
   max_inner: 12
+  # the linear cross-check (--aero dlm, M < 1): 16 strips per root chord of span (12 per tail, 16 on the
+  # fin), 12 chordwise boxes (a box edge on the rudder's hinge line at 75 % chord)
+  dlm: {n_span: 16, n_chord: 12}
   excite_mode: 3         # the horizontal tails' antisymmetric bending with rotation on the pivots
 output:
   title: "Horizontal + vertical tail: flutter at constant Mach number"

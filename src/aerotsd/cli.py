@@ -118,11 +118,11 @@ def _flutter(args) -> int:
         raise ValueError(f"--workers: must be >= 1; got {args.workers}")
     case, base = load_flutter_case(args.case)
     case.resolved_points(args.mach)     # a --mach that is not a point of the case: error before any work
-    if (case.case is not None or case.models is not None) and (args.aero == "dlm" or args.vtk):
+    if (case.case is not None or case.models is not None) and args.vtk:
         from .io.case import CaseError
 
-        raise CaseError(f"{'--aero dlm' if args.aero == 'dlm' else '--vtk'}: takes a one-wing flutter case "
-                        f"(geometry); {args.case} is a configuration (case or models)")
+        raise CaseError(f"--vtk: takes a one-wing flutter case (geometry); {args.case} is a configuration "
+                        "(case or models)")
     out = Path(args.output) if args.output else Path(case.name)
     check_output_folder(out, need_bytes=2**20)
     t0 = time.perf_counter()
@@ -183,6 +183,24 @@ def _schema(args) -> int:
     return 0
 
 
+def _compare(args) -> int:
+    from .flutter.compare import compare_models
+
+    series = {}
+    for item in args.series:
+        label, sep, dirs = item.partition("=")
+        if not sep or not label or not dirs:
+            raise ValueError(f"series: give LABEL=DIR[,DIR...], got {item!r}")
+        folders = [Path(d) for d in dirs.split(",")]
+        for d in folders:
+            if not ((d / "flutter.h5").exists() or (d / "flutter_boundary.csv").exists()):
+                raise FileNotFoundError(f"series {label}: {d} holds no flutter.h5 or flutter_boundary.csv")
+        series[label] = folders
+    files = compare_models(Path(args.output), series, title=args.title)
+    print("wrote " + ", ".join(str(f) for f in files))
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="aerotsd", description="Transonic small-disturbance aeroelastic analysis")
     sub = p.add_subparsers(dest="command", required=True)
@@ -222,6 +240,13 @@ def build_parser() -> argparse.ArgumentParser:
                     help="also write OUTDIR/modes.vtm: the mode shapes splined onto the lifting surface and "
                          "the structural nodes (ParaView)")
     fl.set_defaults(func=_flutter)
+    c = sub.add_parser("compare", help="compare the flutter of several models or runs (KEAS against Mach, "
+                                         "responses overlaid at a common speed)")
+    c.add_argument("series", nargs="+", metavar="LABEL=DIR[,DIR...]",
+                   help="a model's result folders (flutter.h5 or flutter_boundary.csv), points merged by Mach")
+    c.add_argument("-o", "--output", required=True, help="output folder")
+    c.add_argument("--title")
+    c.set_defaults(func=_compare)
     i = sub.add_parser("info", help="what a results.h5, flutter.h5 or checkpoint file holds")
     i.add_argument("files", nargs="+")
     i.set_defaults(func=_info)

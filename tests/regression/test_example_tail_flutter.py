@@ -123,6 +123,11 @@ def test_tail_flutter_command_writes_both_models(tmp_path):
         rows = read_boundary_csv(tmp_path / "out" / m / "flutter_boundary.csv")
         assert len(rows) == 1 and rows[0]["mach"] == pytest.approx(0.9)
         assert (tmp_path / "out" / m / "flutter.h5").is_file()
+    # the models compared: one row per model and Mach number, the KEAS plot
+    import csv
+
+    rows = list(csv.DictReader((tmp_path / "out" / "comparison.csv").open()))
+    assert [r["model"] for r in rows] == ["combined", "ht_only"] and (tmp_path / "out" / "comparison.png").is_file()
 
 
 def test_tail_flutter_case_errors_name_the_field(tmp_path):

@@ -431,3 +431,49 @@ def test_oscillating_fin_on_a_plate_tends_to_its_image_fine():
     print("shortfall, phase (deg):", s.round(4).tolist())
     assert s[2, 0] < 0.01 and abs(s[2, 1]) < 0.4
     assert np.all(np.diff(s[:, 0]) < 0.0) and np.all(np.diff(np.abs(s[:, 1])) < 0.0)
+
+
+def test_kernel_integral_series_exact_at_zero_frequency_and_within_the_fit_error():
+    """I1, I2 by Laschka's exponential fit (production doublet lattice) against 400-point
+    Gauss-Legendre quadrature in theta = atan u, both signs of u1. At k1 = 0 the series forms are
+    exact (I1 = F(u1), 3 I2 = 2 F(u1) - u1 (1 + u1^2)^{-3/2}: no fit enters), to 1e-13. For k1 > 0
+    the error is that of the fit of F (largest 1.3e-3, at u = 15) carried by k1 through the sums and
+    doubled by the reflection 2 Re I(0) for u1 < 0: observed up to 2.7e-3 (I1) and 1.7e-2 (I2, at
+    u1 = -20, k1 = 2) for k1 <= 2; bounds 6e-3 and 2.5e-2. (The influence matrix it builds differs
+    from the quadrature form's by 4e-4 of its largest entry: next test.)"""
+    gl_x, gl_w = np.polynomial.legendre.leggauss(400)
+    u = np.array([-20.0, -5.0, -1.3, -0.2, 0.0, 0.1, 0.7, 2.0, 10.0, 40.0])
+
+    def quadrature(k1):
+        th1 = np.arctan(u)[:, None]
+        half = 0.5 * (0.5 * np.pi - th1)
+        th = half * gl_x + 0.5 * (0.5 * np.pi + th1)
+        ph = np.exp(-1j * k1 * np.tan(th))
+        return (half[:, 0] * np.sum(gl_w * np.cos(th) * ph, -1), half[:, 0] * np.sum(gl_w * np.cos(th) ** 3 * ph, -1))
+
+    i1, i2 = R.i12_series(u, np.zeros_like(u))
+    f = 1.0 - u / np.sqrt(1.0 + u**2)
+    exact2 = (2.0 * f - u / (1.0 + u**2) ** 1.5) / 3.0
+    assert np.max(np.abs(i1 - f)) < 1e-13 and np.max(np.abs(i2 - exact2)) < 1e-13
+    for k1 in (0.05, 0.5, 2.0):
+        q1, q2 = quadrature(k1)
+        s1, s2 = R.i12_series(u, np.full_like(u, k1))
+        print(f"k1 {k1}: |dI1| {np.max(np.abs(s1 - q1)):.1e}, |dI2| {np.max(np.abs(s2 - q2)):.1e}")
+        assert np.max(np.abs(s1 - q1)) < 6e-3 and np.max(np.abs(s2 - q2)) < 2.5e-2
+
+
+@pytest.mark.filterwarnings("ignore::RuntimeWarning")    # the twin evaluates both branches of np.where
+def test_compiled_series_increment_matches_numpy_twin_and_quadrature_form():
+    """n_gl = 0 (exponential fit): the compiled increment against the NumPy twin to 1e-12 relative
+    (observed 6e-16); the whole matrix within 2e-3 of its largest entry of the 64-point quadrature
+    form (observed 3.7e-4 at omega / U = 0.6), the fit's accuracy."""
+    lat = NonplanarLattice.from_panels(_tail(0.5)[0], n_gl=0)
+    D = lat.aic_oscillatory(0.5, 0.6)
+    Dr = lat.aic(0.5) + R.aic_increment(lat.P, lat.A, lat.B, lat.N, lat.dx, 0.5, 0.6, None, None)
+    assert np.max(np.abs(D - Dr)) / np.max(np.abs(Dr)) < 1e-12
+    Dg = lat.aic_oscillatory(0.5, 0.6, n_gl=64)
+    err = np.max(np.abs(D - Dg)) / np.max(np.abs(Dg))
+    print(f"series against quadrature {err:.1e}")
+    assert err < 2e-3
+    with pytest.raises(ValueError, match="n_gl"):
+        NonplanarLattice.from_panels(_tail(0.5)[0], n_gl=8)

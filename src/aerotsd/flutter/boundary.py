@@ -351,6 +351,11 @@ def run_flutter_case(case, base_dir, outdir, *, mach: list[float] | None = None,
         for name, mc in case.model_cases():
             out += run_flutter_case(mc, base_dir, Path(outdir) / name, mach=mach, workers=workers, verbose=verbose,
                                     resume=resume, scheduler=scheduler, progress=progress)
+        from .compare import compare_models
+
+        files = compare_models(outdir, [m.name for m in case.models], title=case.output.title or case.name)
+        if verbose:
+            print("wrote " + ", ".join(str(f) for f in files), flush=True)
         return out
     points = case.resolved_points(mach)
     model = load_structure(case.structure, base_dir)

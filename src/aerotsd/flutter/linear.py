@@ -70,7 +70,7 @@ def dlm_point(case, point, model, lattice, boxes) -> tuple[FlutterPoint, dict]:
     f, d = case.flutter, case.flutter.dlm
     t0 = _time.perf_counter()
     g = case.structure.structural_g
-    method = f"doublet lattice, k method ({d.n_span} x {d.n_chord} boxes)"
+    method = f"doublet lattice, k method ({lattice.n} boxes)"
     if point.mach >= 1.0:
         return FlutterPoint.failed(point, f"{method}: subsonic only (M < 1)", structural_g=g), {}
     b = case.reference_semichord()
@@ -148,11 +148,48 @@ def _matched(point, solve, xtol: float = 1e-3):
     return res, h, lo
 
 
+def build_lattice(case, base_dir, model):
+    """(lattice, ModalBoxes, description) of a flutter case: the planar half-wing lattice of a
+    one-wing case (``geometry``), or the non-planar lattice of every surface of a configuration case
+    (``case``) with the modes splined by parts (:mod:`aerotsd.linear.configuration`)."""
+    from ..linear import BoxLattice, modal_boxes
+
+    d = case.flutter.dlm
+    if case.case is None:
+        lattice = BoxLattice.from_planform(_planform(case), d.n_span, d.n_chord, n_gl=d.n_gl)
+        return lattice, modal_boxes(model, lattice), f"{lattice.n} boxes"
+    from ..aeroelastic.parts import parts_from_structure
+    from ..linear.configuration import configuration_lattice, modal_boxes_by_parts
+    from ..run import prepare
+
+    s = case.structure
+    if s.parts is None:
+        raise ValueError("structure.parts: a configuration case is splined by parts")
+    aero, aero_dir = case.aero_case()
+    run = prepare(case.steady_case(aero.flow.mach), aero_dir)
+    L = case.length_scale()
+    lattice, owner = configuration_lattice(run.blocks, c_ref=run.c_ref, length_scale=L, n_span=d.n_span,
+                                           n_chord=d.n_chord, n_gl=d.n_gl)
+    parts = parts_from_structure(Path(base_dir or ".") / s.parts)
+    boxes = modal_boxes_by_parts(model, run.blocks, lattice, owner, parts, c_ref=run.c_ref, length_scale=L,
+                                 exclude=tuple(s.exclude))
+    names = ", ".join(p.name for p in lattice.panels)
+    return lattice, boxes, f"{lattice.n} non-planar boxes on {names}"
+
+
 def run_dlm_case(case, base_dir, outdir, mach=None, verbose: bool = True) -> list[FlutterPoint]:
-    """The linear boundary of every point (or those in ``mach``); writes the outputs of the module doc."""
+    """The linear boundary of every point (or those in ``mach``); writes the outputs of the module
+    doc (a case with ``models``: each model into ``outdir/<model name>/``)."""
+    if case.models is not None:
+        out = []
+        for name, mc in case.model_cases():
+            out += run_dlm_case(mc, base_dir, Path(outdir) / name, mach=mach, verbose=verbose)
+        from .compare import compare_models
+
+        compare_models(outdir, [m.name for m in case.models], title=case.output.title or case.name)
+        return out
     import h5py
 
-    from ..linear import BoxLattice, modal_boxes
     from .boundary import load_structure, point_summary, write_boundary_csv
 
     outdir = Path(outdir)
@@ -160,11 +197,10 @@ def run_dlm_case(case, base_dir, outdir, mach=None, verbose: bool = True) -> lis
     points = case.resolved_points(mach)
     model = load_structure(case.structure, base_dir)
     d = case.flutter.dlm
-    lattice = BoxLattice.from_planform(_planform(case), d.n_span, d.n_chord, n_gl=d.n_gl)
-    boxes = modal_boxes(model, lattice)
+    lattice, boxes, what = build_lattice(case, base_dir, model)
     if verbose:
         print(f"flutter case '{case.name}' (doublet lattice): {len(points)} point(s), {model.n_modes} modes, "
-              f"{lattice.n} boxes, {d.n_k} reduced frequencies", flush=True)
+              f"{what}, {d.n_k} reduced frequencies", flush=True)
     results, tables = [], {}
     for p in points:
         fp, table = dlm_point(case, p, model, lattice, boxes)
@@ -176,7 +212,7 @@ def run_dlm_case(case, base_dir, outdir, mach=None, verbose: bool = True) -> lis
     experiment = case.experiment_rows()
     write_boundary_csv(results, outdir / "flutter_boundary.csv", experiment)
     with h5py.File(outdir / "flutter_dlm.h5", "w") as h:
-        h.attrs["method"] = f"doublet lattice, k method ({d.n_span} x {d.n_chord} boxes)"
+        h.attrs["method"] = f"doublet lattice, k method ({what})"
         h.attrs["units"] = "speed m/s, frequency Hz, k = omega b_ref / U, g required structural damping"
         h.attrs["b_ref_m"] = case.reference_semichord()
         for m, t in tables.items():

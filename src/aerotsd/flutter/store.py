@@ -123,10 +123,28 @@ def checkpoint_path(outdir, mach: float) -> Path:
     return Path(outdir) / "checkpoints" / f"M{mach:.3f}.h5"
 
 
+#: parts of a resolved flutter case that cannot change a point's responses: the other points, the
+#: doublet-lattice settings, the experiment table and the outputs (adding a Mach point to a case
+#: keeps the checkpoints of the others)
+NOT_IN_FINGERPRINT = (("flutter", "points"), ("flutter", "mach"), ("flutter", "dlm"), ("flutter", "experiment"),
+                      ("flutter", "experiment_label"), ("output",))
+
+
 def fingerprint(case_yaml: str, point) -> str:
-    """sha256 of the resolved case, the point (Mach, density, mass ratio, first speed) and the version."""
+    """sha256 of the resolved case (without :data:`NOT_IN_FINGERPRINT`), the point (Mach, density,
+    mass ratio, first speed) and the version."""
+    import yaml
+
     from .. import __version__
 
+    d = yaml.safe_load(case_yaml)
+    for path in NOT_IN_FINGERPRINT:
+        node = d
+        for k in path[:-1]:
+            node = node.get(k, {}) if isinstance(node, dict) else {}
+        if isinstance(node, dict):
+            node.pop(path[-1], None)
+    case_yaml = yaml.safe_dump(d, sort_keys=True)
     key = json.dumps([__version__, case_yaml, float(point.mach), None if point.density is None else float(point.density),
                       None if point.mass_ratio is None else float(point.mass_ratio), float(point.velocity_guess)]
                      + ([point.search, point.altitude_m] if getattr(point, "search", "density") != "density"

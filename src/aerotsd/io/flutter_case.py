@@ -150,7 +150,8 @@ class FlutterPointSpec(_Model):
 class DLMSpec(_Model):
     """Linear cross-check ``aerotsd flutter --aero dlm`` (:mod:`aerotsd.flutter.linear`)."""
 
-    n_span: int = Field(20, ge=1, le=200, description="spanwise strips of boxes")
+    n_span: int = Field(20, ge=1, le=200, description="spanwise strips of boxes over the semispan; a configuration "
+                        "case (case, models): strips per root chord of span on every surface")
     n_chord: int = Field(14, ge=1, le=100, description="chordwise boxes per strip")
     k_max: float | None = Field(None, gt=0.0, description="highest reduced frequency omega b_ref / U of the k "
                                 "sweep (default: from the case, see aerotsd.flutter.linear.k_range)")

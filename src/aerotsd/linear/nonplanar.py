@@ -42,6 +42,7 @@ import numpy as np
 
 from . import nonplanar_kernels as NK
 from . import nonplanar_reference as NR
+from .kernels import LASCHKA_A, LASCHKA_C
 
 __all__ = ["Panel", "NonplanarLattice", "SteadySolution", "panels_from_dicts", "interference_derivatives"]
 
@@ -183,10 +184,13 @@ class NonplanarLattice:
     area: np.ndarray     # [n]
     corners: np.ndarray  # [n, 4, 3] root LE, root TE, tip TE, tip LE of each box
     panel_of: np.ndarray  # [n] index into panels
+    n_gl: int = 64       # I1, I2: Gauss-Legendre points (>= 16), or 0 = Laschka's exponential fit
     _aic: dict = field(default_factory=dict, repr=False)
 
     @classmethod
-    def from_panels(cls, panels) -> "NonplanarLattice":
+    def from_panels(cls, panels, n_gl: int = 64) -> "NonplanarLattice":
+        if int(n_gl) != n_gl or 0 < n_gl < 16 or n_gl < 0:
+            raise ValueError(f"n_gl: must be 0 (exponential fit) or an integer >= 16 (Gauss points), got {n_gl}")
         panels = list(panels)
         if not panels:
             raise ValueError("panels: at least one panel is needed")
@@ -221,7 +225,7 @@ class NonplanarLattice:
                 corners=np.stack([point(ea, fa), point(ea, fb), point(eb, fb), point(eb, fa)], axis=1),
                 panel_of=np.full(s.size, k)))
         cat = {key: np.concatenate([q[key] for q in parts]) for key in parts[0]}
-        return cls(panels=panels, **cat)
+        return cls(panels=panels, n_gl=int(n_gl), **cat)
 
     @property
     def n(self) -> int:
@@ -251,20 +255,22 @@ class NonplanarLattice:
             self._aic = {key: D}          # keep one Mach number
         return self._aic[key]
 
-    def aic_oscillatory(self, mach: float, om: float, n_gl: int = 64) -> np.ndarray:
+    def aic_oscillatory(self, mach: float, om: float, n_gl: int | None = None) -> np.ndarray:
         """Complex D [n, n] at Mach ``mach`` and omega / U = ``om`` (1/length), e^{i omega t}: the
         steady horseshoes plus the increment of the non-planar kernel (Landahl; parabolic K1 and
         quartic K2 numerators after Rodden, Giesing & Kalman 1972: `nonplanar_reference.py`);
-        ``n_gl`` Gauss-Legendre points for the kernel integrals I1, I2. om = 0 gives :meth:`aic`."""
+        the kernel integrals I1, I2 by ``n_gl`` Gauss-Legendre points (default: the lattice's
+        ``n_gl``), or for 0 by Laschka's exponential fit. om = 0 gives :meth:`aic`."""
         if not (np.isfinite(om) and om >= 0.0):
             raise ValueError(f"om: omega / U must be finite and >= 0, got {om}")
-        if int(n_gl) != n_gl or n_gl < 16:
-            raise ValueError(f"n_gl: must be an integer >= 16, got {n_gl}")
+        n_gl = self.n_gl if n_gl is None else n_gl
+        if int(n_gl) != n_gl or n_gl < 0 or 0 < n_gl < 16:
+            raise ValueError(f"n_gl: must be 0 (exponential fit) or an integer >= 16, got {n_gl}")
         D = self.aic(mach).astype(np.complex128)
         if om > 0.0:
-            x, w = np.polynomial.legendre.leggauss(int(n_gl))
+            x, w = np.polynomial.legendre.leggauss(int(n_gl)) if n_gl else (np.zeros(0), np.zeros(0))
             NK.aic_increment(self.P, self.A, self.B, self.N, self.dx, float(mach), float(om), x, w,
-                             NR.QUARTIC, NR.COPLANAR, D)
+                             LASCHKA_A, LASCHKA_C, NR.QUARTIC, NR.COPLANAR, D)
         return D
 
     def pressures(self, mach: float, om: float, w: np.ndarray) -> np.ndarray:

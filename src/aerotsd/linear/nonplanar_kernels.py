@@ -66,8 +66,38 @@ def aic(P, A, B, N, dx, mach, D):
 
 
 @nb.njit(cache=True, inline="always")
-def _increments(x0, r1, mach, om, gl_x, gl_w):
-    """(P1, P2) of `nonplanar_reference.kernel_increments` at one point."""
+def _i12_series(u1, k1, la, lc):
+    """(I1, I2) of `nonplanar_reference.i12_series` (exponential fit; both signs of u1)."""
+    ua = abs(u1)
+    e = math.exp(-lc * ua)
+    en = 1.0
+    s1 = 0.0j
+    s2 = 0.0j
+    z1 = 0.0j
+    z2 = 0.0j
+    for n in range(la.size):
+        en *= e
+        sn = complex((n + 1) * lc, k1)
+        t = la[n] / sn
+        s1 += t * en
+        s2 += t / sn * en
+        z1 += t
+        z2 += t / sn
+    f = 1.0 - ua / math.sqrt(1.0 + ua * ua)
+    ex = complex(math.cos(k1 * ua), -math.sin(k1 * ua))
+    i1 = ex * (f - 1j * k1 * s1)
+    kk = ex * (ua * f + s1 - 1j * k1 * (ua * s1 + s2))
+    i2 = (2.0 * i1 - ex * ua / (1.0 + ua * ua) ** 1.5 + 1j * k1 * kk) / 3.0
+    if u1 >= 0.0:
+        return i1, i2
+    j1 = 1.0 - 1j * k1 * z1
+    j2 = (2.0 * j1 + 1j * k1 * (z1 - 1j * k1 * z2)) / 3.0
+    return 2.0 * j1.real - i1.conjugate(), 2.0 * j2.real - i2.conjugate()
+
+
+@nb.njit(cache=True, inline="always")
+def _increments(x0, r1, mach, om, gl_x, gl_w, la, lc):
+    """(P1, P2) of `nonplanar_reference.kernel_increments` at one point (gl_x empty: the series)."""
     ex = complex(math.cos(om * x0), -math.sin(om * x0))
     if r1 < 1e-12:
         if x0 > 0.0:
@@ -77,20 +107,23 @@ def _increments(x0, r1, mach, om, gl_x, gl_w):
     R = math.sqrt(x0 * x0 + b2 * r1 * r1)
     u1 = (mach * R - x0) / (b2 * r1)
     k1 = om * r1
-    th1 = math.atan(u1)
-    half = 0.5 * (0.5 * math.pi - th1)
-    mid = 0.5 * (0.5 * math.pi + th1)
-    s1 = 0.0j
-    s2 = 0.0j
-    for q in range(gl_x.size):
-        th = half * gl_x[q] + mid
-        ph = -k1 * math.tan(th)
-        c = math.cos(th)
-        z = gl_w[q] * c * complex(math.cos(ph), math.sin(ph))
-        s1 += z
-        s2 += z * c * c
-    i1 = half * s1
-    i2 = half * s2
+    if gl_x.size == 0:
+        i1, i2 = _i12_series(u1, k1, la, lc)
+    else:
+        th1 = math.atan(u1)
+        half = 0.5 * (0.5 * math.pi - th1)
+        mid = 0.5 * (0.5 * math.pi + th1)
+        s1 = 0.0j
+        s2 = 0.0j
+        for q in range(gl_x.size):
+            th = half * gl_x[q] + mid
+            ph = -k1 * math.tan(th)
+            c = math.cos(th)
+            z = gl_w[q] * c * complex(math.cos(ph), math.sin(ph))
+            s1 += z
+            s2 += z * c * c
+        i1 = half * s1
+        i2 = half * s2
     ph = -k1 * u1
     e1 = complex(math.cos(ph), math.sin(ph))
     s = math.sqrt(1.0 + u1 * u1)
@@ -103,9 +136,10 @@ def _increments(x0, r1, mach, om, gl_x, gl_w):
 
 
 @nb.njit(**_JIT)
-def aic_increment(P, A, B, N, dx, mach, om, gl_x, gl_w, quartic, coplanar, D):
+def aic_increment(P, A, B, N, dx, mach, om, gl_x, gl_w, la, lc, quartic, coplanar, D):
     """D[n, n] (in/out, complex) += the oscillatory increment D1 of `nonplanar_reference.aic_increment`
-    (``quartic`` [5, 5] = nonplanar_reference.QUARTIC, ``coplanar`` = its COPLANAR)."""
+    (``quartic`` [5, 5] = nonplanar_reference.QUARTIC, ``coplanar`` = its COPLANAR; ``gl_x`` empty:
+    I1, I2 by the exponential fit ``la``, ``lc`` = kernels.LASCHKA_A, LASCHKA_C)."""
     n = dx.size
     binom = np.array([[1.0, 0.0, 0.0, 0.0, 0.0, 0.0], [1.0, 1.0, 0.0, 0.0, 0.0, 0.0],
                       [1.0, 2.0, 1.0, 0.0, 0.0, 0.0], [1.0, 3.0, 3.0, 1.0, 0.0, 0.0],
@@ -136,7 +170,7 @@ def aic_increment(P, A, B, N, dx, mach, om, gl_x, gl_w, quartic, coplanar, D):
                 eta = e * xi[q]
                 x0 = dxp - eta * tl
                 r1 = math.sqrt((yb - eta) ** 2 + zb * zb)
-                p1[q], p2[q] = _increments(x0, r1, mach, om, gl_x, gl_w)
+                p1[q], p2[q] = _increments(x0, r1, mach, om, gl_x, gl_w, la, lc)
             a2 = (p1[0] - 2.0 * p1[2] + p1[4]) / (2.0 * e * e)
             b1 = (p1[4] - p1[0]) / (2.0 * e)
             c0 = p1[2]

@@ -90,10 +90,41 @@ QUARTIC = np.linalg.inv(np.vander(np.array([-1.0, -0.5, 0.0, 0.5, 1.0]), 5, incr
 COPLANAR = 1e-9     # |zbar| below this fraction of the half line e: coplanar
 
 
+def i12_series(u1, k1):
+    """(I1, I2)(u1, k1) = int_u1^inf e^{-i k1 u} (1 + u^2)^{-3/2, -5/2} du by Laschka's exponential
+    fit F(u) = 1 - u / sqrt(1 + u^2) ~ sum a_n e^{-n c u} (u >= 0; ``reference.LASCHKA_A``), the
+    production form of the doublet lattice (Rodden, Giesing & Kalman 1972). With -F' = (1 + u^2)^{-3/2},
+    parts give I1 = e^{-i k1 u1} [F(u1) - i k1 S1], and from (1 + u^2)^{-5/2} =
+    [d/du (u (1 + u^2)^{-3/2}) + 2 (1 + u^2)^{-3/2}] / 3
+        3 I2 = 2 I1 - e^{-i k1 u1} u1 (1 + u1^2)^{-3/2} + i k1 K,
+        K = int_u1^inf e^{-i k1 u} u (1 + u^2)^{-3/2} du = e^{-i k1 u1} [u1 F(u1) + S1 - i k1 (u1 S1 + S2)],
+    S_m = sum a_n e^{-n c u1} / (n c + i k1)^m. For u1 < 0 (even integrands) I(u1) = 2 Re I(0) - conj I(-u1)."""
+    from .reference import LASCHKA_A, LASCHKA_C
+
+    u1, k1 = np.broadcast_arrays(np.asarray(u1, float), np.asarray(k1, float))
+    n = np.arange(1, LASCHKA_A.size + 1)
+
+    def pos(u, k):
+        sn = n * LASCHKA_C + 1j * k[..., None]
+        t = LASCHKA_A * np.exp(-n * LASCHKA_C * u[..., None]) / sn
+        s1, s2 = t.sum(axis=-1), (t / sn).sum(axis=-1)
+        ex = np.exp(-1j * k * u)
+        f = 1.0 - u / np.sqrt(1.0 + u**2)
+        i1 = ex * (f - 1j * k * s1)
+        kk = ex * (u * f + s1 - 1j * k * (u * s1 + s2))
+        return i1, (2.0 * i1 - ex * u / (1.0 + u**2) ** 1.5 + 1j * k * kk) / 3.0
+
+    a1, a2 = pos(np.abs(u1), k1)
+    z1, z2 = pos(np.zeros_like(u1), k1)
+    neg = u1 < 0.0
+    return (np.where(neg, 2.0 * z1.real - np.conj(a1), a1), np.where(neg, 2.0 * z2.real - np.conj(a2), a2))
+
+
 def kernel_increments(x0, r1, mach: float, om: float, gl_x, gl_w):
     """(P1, P2) of the module section above at offsets x0 and radial distances r1 (arrays); at
     r1 = 0 (coplanar, on the line) P1 is its limit -2 (e^{-i om x0} - 1) for x0 > 0, 0 behind,
-    and P2 is 0 (its T2 factor vanishes there)."""
+    and P2 is 0 (its T2 factor vanishes there). The integrals I1, I2 by ``gl_x, gl_w``
+    Gauss-Legendre points in theta = atan u, or (``gl_x`` None or empty) by :func:`i12_series`."""
     x0 = np.asarray(x0, dtype=float)
     r1 = np.asarray(r1, dtype=float)
     zero = r1 < 1e-12
@@ -102,12 +133,15 @@ def kernel_increments(x0, r1, mach: float, om: float, gl_x, gl_w):
     R = np.sqrt(x0**2 + b2 * r**2)
     u1 = (mach * R - x0) / (b2 * r)
     k1 = om * r
-    th1 = np.arctan(u1)[..., None]
-    half = 0.5 * (0.5 * np.pi - th1)
-    th = half * gl_x + 0.5 * (0.5 * np.pi + th1)
-    ph = np.exp(-1j * k1[..., None] * np.tan(th))
-    i1 = half[..., 0] * np.sum(gl_w * np.cos(th) * ph, axis=-1)
-    i2 = half[..., 0] * np.sum(gl_w * np.cos(th) ** 3 * ph, axis=-1)
+    if gl_x is None or len(gl_x) == 0:
+        i1, i2 = i12_series(u1, k1)
+    else:
+        th1 = np.arctan(u1)[..., None]
+        half = 0.5 * (0.5 * np.pi - th1)
+        th = half * gl_x + 0.5 * (0.5 * np.pi + th1)
+        ph = np.exp(-1j * k1[..., None] * np.tan(th))
+        i1 = half[..., 0] * np.sum(gl_w * np.cos(th) * ph, axis=-1)
+        i2 = half[..., 0] * np.sum(gl_w * np.cos(th) ** 3 * ph, axis=-1)
     e1 = np.exp(-1j * k1 * u1)
     s = np.sqrt(1.0 + u1**2)
     k1v = -i1 - (mach * r / R) * e1 / s
