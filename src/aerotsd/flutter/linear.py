@@ -55,11 +55,12 @@ def k_range(case, point, model) -> tuple[float, float]:
     return k_min, k_max
 
 
-def _sweep(lattice, boxes, model, mach, density, b, k_lo, k_hi, n_k, cache):
+def _sweep(lattice, boxes, model, mach, density, b, k_lo, k_hi, n_k, cache, g_hump=0.0):
     """The k method over n_k reduced frequencies from k_hi down to k_lo (geometric), A(k) cached."""
     from ..linear import k_method
 
-    return k_method(lattice, boxes, model, mach, density, b, k_values=np.geomspace(k_hi, k_lo, n_k), cache=cache)
+    return k_method(lattice, boxes, model, mach, density, b, k_values=np.geomspace(k_hi, k_lo, n_k), cache=cache,
+                    g_hump=g_hump)
 
 
 def dlm_point(case, point, model, lattice, boxes) -> tuple[FlutterPoint, dict]:
@@ -82,7 +83,7 @@ def dlm_point(case, point, model, lattice, boxes) -> tuple[FlutterPoint, dict]:
         # a derived range that no branch crosses is extended down (higher speeds) twice by SPEED_SPAN^2
         lo = k_lo
         for _ in range(3 if derived else 1):
-            res = _sweep(lattice, boxes, model, point.mach, density, b, lo, k_hi, d.n_k, cache)
+            res = _sweep(lattice, boxes, model, point.mach, density, b, lo, k_hi, d.n_k, cache, d.g_hump)
             if math.isfinite(res.speed):
                 break
             lo /= SPEED_SPAN * SPEED_SPAN      # derived range: look at higher speeds

@@ -157,6 +157,11 @@ class DLMSpec(_Model):
                                 "sweep (default: from the case, see aerotsd.flutter.linear.k_range)")
     k_min: float | None = Field(None, gt=0.0, description="lowest (the highest speed; default: from the case)")
     n_k: int = Field(40, ge=4, le=2000, description="reduced frequencies of the sweep (geometric)")
+    g_hump: float = Field(5e-3, ge=0.0, le=0.1, description="a branch whose required structural damping g crosses "
+                          "zero but peaks below this value before falling back (a mode the air barely moves, or one "
+                          "borrowing g where the flutter branch passes its frequency) is not reported as flutter: "
+                          "any structural damping above it (built-up structures: g = 0.01-0.03) keeps it stable; "
+                          "0 reports every crossing")
     n_gl: int = Field(0, ge=0, le=2000, description="kernel integral I1: 0 = Laschka's exponential fit (the "
                       "production DLM), else Gauss-Legendre points (>= 16; 64: influence matrix to 1e-4)")
 

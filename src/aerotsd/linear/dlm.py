@@ -135,8 +135,13 @@ class KMethodResult:
 
 
 def k_method(lattice: BoxLattice, boxes: ModalBoxes, model, mach: float, density: float, b_ref: float,
-             k_values=None, rtol: float = 1e-4, cache: dict | None = None) -> KMethodResult:
+             k_values=None, rtol: float = 1e-4, cache: dict | None = None, g_hump: float = 0.0) -> KMethodResult:
     """Linear flutter of ``model`` (SI, structural damping from its damping ratios as g = 2 zeta).
+
+    A crossing of g = 0 counts only if the branch then rises above ``g_hump`` before it falls back
+    below zero: a mode the air barely moves (a fin mode of a model whose fin carries no air loads)
+    has g ~ 0 at every speed, and its round-off or a hump of 1e-4 is not a flutter mechanism any
+    structural damping would leave unstable.
 
     ``cache`` (optional dict, per lattice and Mach number): the aerodynamic matrices A(k) already
     computed, reused (they do not depend on the density). The crossing of g = 0 between two k of
@@ -180,6 +185,11 @@ def k_method(lattice: BoxLattice, boxes: ModalBoxes, model, mach: float, density
     for r in range(L.shape[1]):
         for i in range(ks.size - 1):
             if g[i, r] < 0.0 <= g[i + 1, r] and np.isfinite(U[i + 1, r]):
+                j = i + 1
+                while j + 1 < ks.size and g[j + 1, r] >= 0.0:
+                    j += 1
+                if np.nanmax(g[i + 1:j + 1, r]) <= g_hump:
+                    continue                         # a hump below g_hump: not flutter
                 if best is None or U[i, r] < best[0]:
                     best = (U[i, r], r, i)
                 break
