@@ -16,8 +16,6 @@ from ..tsd.solver import IterationInfo
 
 
 class BlockSet:
-    gauss_seidel = True
-
     def __init__(self, blocks, interfaces=()):
         self.blocks = list(blocks)
         self.interfaces = list(interfaces)
@@ -72,15 +70,13 @@ class BlockSet:
             b.set_state(s)
 
     def iterate(self, dt: float, scheme, steady: bool = False, tau: float | None = None) -> IterationInfo:
-        """Exchange, then one AF iteration per block; the RMS over all nodes of all blocks."""
+        """One AF iteration per block in turn (Gauss-Seidel), each block's ghost planes filled first
+        from its neighbours' newest values; the RMS over all nodes of all blocks."""
         infos = []
         for b in self.blocks:
-            if self.gauss_seidel:      # each block's ghost planes from the newest neighbours
-                for itf in self.interfaces:
-                    if itf.receiver is b:
-                        itf.exchange()
-            elif b is self.blocks[0]:
-                self.exchange()
+            for itf in self.interfaces:
+                if itf.receiver is b:
+                    itf.exchange()
             infos.append(b.iterate(dt, scheme, steady=steady, tau=tau))
         n = np.array([b.grid.n_nodes for b in self.blocks], float)
         rms = float(np.sqrt(np.sum(n * np.array([i.rms for i in infos]) ** 2) / n.sum()))
