@@ -38,4 +38,4 @@ blocks:
     faces: {ymin: farfield}
 run:
   kind: steady
-  steady: {max_iter: 3000, tol: 1.0e-5}
+  steady: {method: pseudo, max_iter: 4000, tol: 1.0e-5, s_max: 100.0}   # the default s_max (400) diverges at M = 0.95

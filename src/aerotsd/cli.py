@@ -118,6 +118,14 @@ def _flutter(args) -> int:
         raise ValueError(f"--workers: must be >= 1; got {args.workers}")
     case, base = load_flutter_case(args.case)
     case.resolved_points(args.mach)     # a --mach that is not a point of the case: error before any work
+    if args.models:
+        from .io.case import CaseError
+
+        names = [m.name for m in case.models or []]
+        bad = [m for m in args.models if m not in names]
+        if bad:
+            raise CaseError(f"--models: {bad} not among the case's models {names}")
+        case = case.model_copy(update=dict(models=[m for m in case.models if m.name in args.models]))
     if (case.case is not None or case.models is not None) and args.vtk:
         from .io.case import CaseError
 
@@ -226,6 +234,7 @@ def build_parser() -> argparse.ArgumentParser:
     fl.add_argument("case")
     fl.add_argument("-o", "--output", help="output folder (default: a folder named after the case)")
     fl.add_argument("--mach", type=float, nargs="+", help="run only these Mach numbers of the case")
+    fl.add_argument("--models", nargs="+", metavar="NAME", help="run only these models of a case with models")
     fl.add_argument("--workers", type=int, default=1, help="Mach points in parallel processes")
     fl.add_argument("--resume", action="store_true",
                     help="reuse the responses an earlier (interrupted) run of the same case saved in "
