@@ -59,6 +59,7 @@ def main(argv=None):
             case, base = load_case(HERE / name)
             d = case.model_dump()
             d["flow"]["mach"] = M
+            d["name"] = f"tail_{model}_M{round(100 * M):03d}"
             d["output"]["plots"] = False
             runs[model] = execute(prepare(type(case).model_validate(d), base))
         plot_surface_sections(runs["combined"], outdir / f"cp_M{M:.3f}", overlay=runs["ht_only"],

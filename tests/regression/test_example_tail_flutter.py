@@ -160,3 +160,47 @@ def test_tail_flutter_case_errors_name_the_field(tmp_path):
     with pytest.raises(CaseError, match="structure.parts: required with case"):
         load({**one, "case": str(TAIL / "steady_M090.yaml"),
               "structure": {k: v for k, v in d["structure"].items() if k != "parts"}})
+
+
+def test_tail_doublet_lattice_cross_check_runs_both_models(tmp_path):
+    """`aerotsd flutter flutter.yaml --aero dlm --mach 0.5` on the tail (coarse lattice, rigid modes:
+    the left tail on its pivot, the rudder on its hinge): each model gets its non-planar lattice
+    (the horizontal-tail-only model without the fin's and the vertical plate's boxes) and its outputs,
+    and the two are compared; --models runs one of them only."""
+    import csv
+
+    import h5py
+
+    from test_aeroelastic_parts import _hinge_axis, _pivot, rigid_modes
+
+    from aerotsd.cli import main
+    from aerotsd.run import prepare
+    from aerotsd.structure import write_modal_hdf5
+    from aerotsd.structure.assembly import build_assembly, load_structure as load_assembly
+
+    spec, base = load_assembly(TAIL / "structure" / "structure.yaml")
+    asm = build_assembly(spec, base)
+    res0 = prepare(yaml_case(TAIL / "steady_M090.yaml"))
+    vb = res0.blocks[1]
+    e, p0, _ = _hinge_axis(vb, vb.surface("fin"), res0.c_ref)
+    rigid = rigid_modes(asm, [("ht_left", np.array([0.0, 1.0, 0.0]), _pivot(asm, "ht_left_pivot")),
+                              ("rudder", e, p0 * spec.length_scale * res0.c_ref)], freqs=[10.0, 14.0])
+    write_modal_hdf5(rigid, tmp_path / "modes.h5", mode="w")
+    path = _coarse_cases(tmp_path, tmp_path / "modes.h5")
+    d = yaml.safe_load(path.read_text())
+    d["flutter"]["dlm"] = dict(n_span=6, n_chord=4, n_k=8)
+    path.write_text(yaml.safe_dump(d))
+    rc = main(["flutter", str(path), "-o", str(tmp_path / "out"), "--aero", "dlm", "--mach", "0.5", "-q"])
+    assert rc in (0, 3)
+    boxes = {}
+    for m in ("combined", "ht_only"):
+        with h5py.File(tmp_path / "out" / m / "flutter_dlm.h5") as f:
+            boxes[m] = int(str(f.attrs["method"]).split("(")[1].split()[0])
+            assert f["M0.500/g"].shape[1] == 2
+    # horizontal block: 2 x (6 x 0.726 -> 4 strips) + 0.4 x 6 -> 2 strips; vertical: 2 + 6 strips; 4 chordwise
+    assert boxes == {"combined": (4 + 2 + 4 + 2 + 6) * 4, "ht_only": (4 + 2 + 4) * 4}
+    rows = list(csv.DictReader((tmp_path / "out" / "comparison.csv").open()))
+    assert [r["model"] for r in rows] == ["combined", "ht_only"]
+    rc = main(["flutter", str(path), "-o", str(tmp_path / "one"), "--aero", "dlm", "--mach", "0.5", "-q",
+               "--models", "ht_only"])
+    assert rc in (0, 3) and not (tmp_path / "one" / "combined").exists() and (tmp_path / "one" / "ht_only").is_dir()

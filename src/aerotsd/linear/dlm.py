@@ -125,6 +125,10 @@ def aero_matrix(lattice: BoxLattice, boxes: ModalBoxes, mach: float, k: float, b
     return (boxes.hf * lattice.area[:, None]).T @ dcp
 
 
+#: crossings of g = 0 refined: those whose interpolated speed is within this factor of the lowest
+CANDIDATE_SPAN = 1.1
+
+
 @dataclass
 class KMethodResult:
     speed: float                 # flutter speed (m/s), nan if no crossing
@@ -181,7 +185,7 @@ def k_method(lattice: BoxLattice, boxes: ModalBoxes, model, mach: float, density
     g = L.imag / L.real
     U = om * b_ref / ks[:, None]
     table = dict(k=ks, speed=U, frequency_hz=om / (2.0 * np.pi), g=g)
-    best = None
+    cands = []                                   # the first crossing of every branch
     for r in range(L.shape[1]):
         for i in range(ks.size - 1):
             if g[i, r] < 0.0 <= g[i + 1, r] and np.isfinite(U[i + 1, r]):
@@ -190,39 +194,48 @@ def k_method(lattice: BoxLattice, boxes: ModalBoxes, model, mach: float, density
                     j += 1
                 if np.nanmax(g[i + 1:j + 1, r]) <= g_hump:
                     continue                         # a hump below g_hump: not flutter
-                if best is None or U[i, r] < best[0]:
-                    best = (U[i, r], r, i)
+                w = -g[i, r] / (g[i + 1, r] - g[i, r])
+                cands.append((float(U[i, r] + w * (U[i + 1, r] - U[i, r])), r, i))
                 break
-    if best is None:
+    if not cands:
         return KMethodResult(np.nan, np.nan, -1, np.nan, table)
-    _, r, i = best
-    # regula falsi (Illinois) in x = ln k on the branch: ga < 0 at ka, gb >= 0 at kb
-    xa, xb, la, lb = np.log(ks[i]), np.log(ks[i + 1]), L[i, r], L[i + 1, r]
-    ga, gb = g[i, r], g[i + 1, r]
-    x_best, l_best = (xa, la) if abs(ga) <= abs(gb) else (xb, lb)
-    side = 0
-    for _ in range(60):
-        if abs(xb - xa) < rtol:
-            break
-        xm = (xa * gb - xb * ga) / (gb - ga)
-        lam = eig(np.exp(xm))
-        ref = la + (lb - la) * (xm - xa) / (xb - xa)            # the branch, interpolated
-        lt = lam[np.argmin(np.abs(lam - ref))]
-        gm = lt.imag / lt.real
-        x_best, l_best = xm, lt
-        if abs(gm) < 1e-8:
-            break
-        if gm < 0.0:
-            xa, la, ga = xm, lt, gm
-            if side == -1:
-                gb *= 0.5
-            side = -1
-        else:
-            xb, lb, gb = xm, lt, gm
-            if side == 1:
-                ga *= 0.5
-            side = 1
-    kf = float(np.exp(x_best))
-    omf = 1.0 / np.sqrt(l_best.real)
-    return KMethodResult(speed=float(omf * b_ref / kf), frequency_hz=float(omf / (2 * np.pi)), branch=r,
-                         k=kf, table=table)
+
+    def refine(r, i):
+        """Regula falsi (Illinois) in x = ln k on branch r: ga < 0 at k_i, gb >= 0 at k_i+1."""
+        xa, xb, la, lb = np.log(ks[i]), np.log(ks[i + 1]), L[i, r], L[i + 1, r]
+        ga, gb = g[i, r], g[i + 1, r]
+        x_best, l_best = (xa, la) if abs(ga) <= abs(gb) else (xb, lb)
+        side = 0
+        for _ in range(60):
+            if abs(xb - xa) < rtol:
+                break
+            xm = (xa * gb - xb * ga) / (gb - ga)
+            lam = eig(np.exp(xm))
+            ref = la + (lb - la) * (xm - xa) / (xb - xa)            # the branch, interpolated
+            lt = lam[np.argmin(np.abs(lam - ref))]
+            gm = lt.imag / lt.real
+            x_best, l_best = xm, lt
+            if abs(gm) < 1e-8:
+                break
+            if gm < 0.0:
+                xa, la, ga = xm, lt, gm
+                if side == -1:
+                    gb *= 0.5
+                side = -1
+            else:
+                xb, lb, gb = xm, lt, gm
+                if side == 1:
+                    ga *= 0.5
+                side = 1
+        kf = float(np.exp(x_best))
+        omf = 1.0 / np.sqrt(l_best.real)
+        return KMethodResult(speed=float(omf * b_ref / kf), frequency_hz=float(omf / (2 * np.pi)), branch=r,
+                             k=kf, table=table)
+
+    # refine every crossing whose interpolated speed is within CANDIDATE_SPAN of the lowest (two
+    # branches can cross within a percent of each other: the sweep's interpolation cannot order them)
+    lowest = min(c[0] for c in cands)
+    found = [refine(r, i) for u, r, i in sorted(cands) if u <= CANDIDATE_SPAN * lowest]
+    best = min(found, key=lambda f: f.speed)
+    best.table["crossings"] = np.array([[f.speed, f.frequency_hz, f.branch + 1] for f in found])
+    return best
