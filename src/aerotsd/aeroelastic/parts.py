@@ -127,6 +127,22 @@ def check_part_nodes(part: StructuralPart, ps, xb, yb, zb, node_ids, c_ref: floa
             "would extrapolate; check the units (length_scale), the part's surface and the block's placement")
 
 
+def part_nodes(part: StructuralPart, ps, index: dict, p_all, w_all, node_ids, c_ref: float, max_outside: float,
+               merge_tol: float):
+    """(points [n, 2], deflections [n, modes]) of a part's nodes to spline: block coordinates
+    ``p_all`` [nodes, 3] (root chords) and normal deflections ``w_all`` [modes, nodes] of every model
+    node (``index``: node id -> row), the nodes checked (:func:`check_part_nodes`) and merged within
+    ``merge_tol``. A node of the part missing from the model is an error naming the part."""
+    miss = [i for i in part.node_ids if int(i) not in index]
+    if miss:
+        raise ModalDataError(f"parts.{part.name}", f"{len(miss)} node(s) of part '{part.name}' are not in the modal "
+                             f"model (e.g. node ids {miss[:5]}): modes and structure description differ")
+    idx = np.array([index[int(i)] for i in part.node_ids], int)
+    pb = p_all[idx]
+    check_part_nodes(part, ps, pb[:, 0], pb[:, 1], pb[:, 2], np.asarray(node_ids)[idx], c_ref, max_outside)
+    return _unique_nodes(pb[:, :2], w_all[:, idx].T, merge_tol)
+
+
 def spline_modes_by_parts(model, blocks, parts, *, c_ref: float, length_scale: float, exclude=(),
                           smoothing: float = 0.0, max_outside: float = 0.1, merge_tol: float = 5e-3) -> BlockModes:
     """Spline ``model`` (a ModalModel) part by part onto the surfaces of ``blocks`` (BlockModels of a
@@ -200,14 +216,7 @@ def spline_modes_by_parts(model, blocks, parts, *, c_ref: float, length_scale: f
                 owner[I[sel], J[sel]] = k
                 if not sel.any():
                     continue
-                miss = [i for i in p.node_ids if int(i) not in index]
-                if miss:
-                    raise ModalDataError(f"parts.{p.name}", f"{len(miss)} node(s) of part '{p.name}' are not in the modal "
-                                         f"model (e.g. node ids {miss[:5]}): modes and structure description differ")
-                idx = np.array([index[int(i)] for i in p.node_ids], int)
-                pb = p_all[idx]
-                check_part_nodes(p, ps, pb[:, 0], pb[:, 1], pb[:, 2], m.node_ids[idx], c_ref, max_outside)
-                pts, wm = _unique_nodes(pb[:, :2], w_all[:, idx].T, merge_tol)
+                pts, wm = part_nodes(p, ps, index, p_all, w_all, m.node_ids, c_ref, max_outside, merge_tol)
                 ci, cj = I[sel], J[sel]
                 xf0, xf1 = g.xi_f[ci], g.xi_f[ci + 1]
                 XN = g.a_n[cj] + g.b_n[cj] * g.xi[ci]

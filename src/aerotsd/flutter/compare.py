@@ -102,10 +102,7 @@ def compare_models(outdir, series, *, title: str | None = None, n_coordinates: i
             w.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in r.items()})
     written.append(path)
 
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from ..plotting.flutter import finish_mach_plot, plt    # (the Agg backend)
 
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(6, 7), sharex=True)
     for k, m in enumerate(models):
@@ -114,17 +111,7 @@ def compare_models(outdir, series, *, title: str | None = None, n_coordinates: i
         a2.plot([r["mach"] for r in rs], [r["flutter_frequency_hz"] for r in rs], "o-", color=f"C{k}", label=m)
     a1.set_ylabel("flutter speed (KEAS)")
     a2.set_ylabel("flutter frequency (Hz)")
-    a2.set_xlabel("Mach number")
-    for ax in (a1, a2):
-        ax.grid(alpha=0.3)
-        if ax.get_legend_handles_labels()[0]:
-            ax.legend(fontsize=8)
-    if title:
-        a1.set_title(title, fontsize=10)
-    fig.tight_layout()
-    fig.savefig(outdir / "comparison.png", dpi=120)
-    plt.close(fig)
-    written.append(outdir / "comparison.png")
+    written.append(finish_mach_plot(fig, (a1, a2), outdir / "comparison.png", title))
 
     if not all(tsd for _, tsd in data.values()):
         return written

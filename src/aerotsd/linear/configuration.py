@@ -89,8 +89,7 @@ def modal_boxes_by_parts(model, blocks, lattice: NonplanarLattice, owner: BoxOwn
     (module doc). Same checks as the TSD's spline by parts (a part on a surface the case lacks, a
     surface without a part, nodes off their surface: errors naming the part); ``merge_tol`` and the
     central-difference ``step`` of the slopes in root chords."""
-    from ..aeroelastic.coupling import _unique_nodes
-    from ..aeroelastic.parts import _in_control, check_part_nodes
+    from ..aeroelastic.parts import _in_control, part_nodes
 
     m = model.to_si()
     Lc = float(length_scale) * float(c_ref)          # metres per root chord
@@ -133,14 +132,7 @@ def modal_boxes_by_parts(model, blocks, lattice: NonplanarLattice, owner: BoxOwn
                     raise ModalDataError(f"parts.{p.name}", f"part '{p.name}' claims boxes of surface '{ps.name}' "
                                          "another part has (a control surface split needs cutout on its host)")
                 taken[ib] = True
-                miss = [i for i in p.node_ids if int(i) not in index]
-                if miss:
-                    raise ModalDataError(f"parts.{p.name}", f"{len(miss)} node(s) of part '{p.name}' are not in the "
-                                         f"modal model (e.g. node ids {miss[:5]})")
-                idx = np.array([index[int(i)] for i in p.node_ids], int)
-                pb = p_all[idx]
-                check_part_nodes(p, ps, pb[:, 0], pb[:, 1], pb[:, 2], m.node_ids[idx], c_ref, max_outside)
-                pts, wm = _unique_nodes(pb[:, :2], w_all[:, idx].T, merge_tol)
+                pts, wm = part_nodes(p, ps, index, p_all, w_all, m.node_ids, c_ref, max_outside, merge_tol)
                 P = to_block(bm.orientation, lattice.P[ib] / Lc - bm.origin)
                 F = to_block(bm.orientation, lattice.F[ib] / Lc - bm.origin)
                 tx = np.concatenate([P[:, 0] - d, P[:, 0] + d, P[:, 0], F[:, 0]])

@@ -111,13 +111,18 @@ def plot_boundary(points, path: Path, experiment=None, label: str = "aerotsd (TS
     else:
         a1.set_ylabel("flutter speed (m/s)")
         a2.set_ylabel("flutter frequency (Hz)")
-    a2.set_xlabel("Mach number")
-    for ax in (a1, a2):
+    return finish_mach_plot(fig, (a1, a2), path, title)
+
+
+def finish_mach_plot(fig, axes, path: Path, title: str | None = None) -> Path:
+    """Mach number on the x axis, grids, legends where there are labels, the title; saved and closed."""
+    axes[-1].set_xlabel("Mach number")
+    for ax in axes:
         ax.grid(alpha=0.3)
         if ax.get_legend_handles_labels()[0]:
             ax.legend(fontsize=8)
     if title:
-        a1.set_title(title, fontsize=10)
+        axes[0].set_title(title, fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
