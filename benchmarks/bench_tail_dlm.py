@@ -14,21 +14,13 @@ from pathlib import Path
 import numba
 import numpy as np
 
+from bench_dlm import _timed  # noqa: E402 -- the same best-of-n timer (this folder is on sys.path)
+
 from aerotsd.io.flutter_case import load_flutter_case
 from aerotsd.linear.configuration import configuration_lattice
 from aerotsd.run import prepare
 
 ROOT = Path(__file__).resolve().parents[1]
-
-
-def _timed(f, repeat=3):
-    f()                                                  # compile / warm up
-    best = float("inf")
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        f()
-        best = min(best, time.perf_counter() - t0)
-    return best
 
 
 def main():

@@ -42,13 +42,11 @@ def _coarse_cases(tmp_path, model_file):
     return tmp_path / "flutter.yaml"
 
 
-def test_tail_flutter_cases_run_a_response_of_each_model(tmp_path):
+def _rigid_tail_modes(path):
+    """Write the two rigid modes (left tail on its pivot, 10 Hz; rudder on its hinge, 14 Hz) on the
+    structure's nodes to ``path``; returns the structure description."""
     from test_aeroelastic_parts import _hinge_axis, _pivot, rigid_modes
 
-    from aerotsd.flutter.boundary import load_structure, response_settings
-    from aerotsd.flutter.search import FlutterProblem, response_damping
-    from aerotsd.aeroelastic.parts import parts_from_structure
-    from aerotsd.io.flutter_case import load_flutter_case
     from aerotsd.run import prepare
     from aerotsd.structure import write_modal_hdf5
     from aerotsd.structure.assembly import build_assembly, load_structure as load_assembly
@@ -59,9 +57,19 @@ def test_tail_flutter_cases_run_a_response_of_each_model(tmp_path):
     res0 = prepare(yaml_case(TAIL / "steady_M090.yaml"))
     vb = res0.blocks[1]
     e, p0, _ = _hinge_axis(vb, vb.surface("fin"), res0.c_ref)
-    rigid = rigid_modes(asm, [("ht_left", np.array([0.0, 1.0, 0.0]), _pivot(asm, "ht_left_pivot")),
-                              ("rudder", e, p0 * spec.length_scale * res0.c_ref)], freqs=[10.0, 14.0])
-    write_modal_hdf5(rigid, tmp_path / "modes.h5", mode="w")
+    write_modal_hdf5(rigid_modes(asm, [("ht_left", np.array([0.0, 1.0, 0.0]), _pivot(asm, "ht_left_pivot")),
+                                       ("rudder", e, p0 * spec.length_scale * res0.c_ref)], freqs=[10.0, 14.0]),
+                     path, mode="w")
+    return spec
+
+
+def test_tail_flutter_cases_run_a_response_of_each_model(tmp_path):
+    from aerotsd.flutter.boundary import load_structure, response_settings
+    from aerotsd.flutter.search import FlutterProblem, response_damping
+    from aerotsd.aeroelastic.parts import parts_from_structure
+    from aerotsd.io.flutter_case import load_flutter_case
+
+    spec = _rigid_tail_modes(tmp_path / "modes.h5")
     top, folder = load_flutter_case(_coarse_cases(tmp_path, tmp_path / "modes.h5"))
     assert [n for n, _ in top.model_cases()] == ["combined", "ht_only"]
     Q, models = {}, {}
@@ -171,21 +179,9 @@ def test_tail_doublet_lattice_cross_check_runs_both_models(tmp_path):
 
     import h5py
 
-    from test_aeroelastic_parts import _hinge_axis, _pivot, rigid_modes
-
     from aerotsd.cli import main
-    from aerotsd.run import prepare
-    from aerotsd.structure import write_modal_hdf5
-    from aerotsd.structure.assembly import build_assembly, load_structure as load_assembly
 
-    spec, base = load_assembly(TAIL / "structure" / "structure.yaml")
-    asm = build_assembly(spec, base)
-    res0 = prepare(yaml_case(TAIL / "steady_M090.yaml"))
-    vb = res0.blocks[1]
-    e, p0, _ = _hinge_axis(vb, vb.surface("fin"), res0.c_ref)
-    rigid = rigid_modes(asm, [("ht_left", np.array([0.0, 1.0, 0.0]), _pivot(asm, "ht_left_pivot")),
-                              ("rudder", e, p0 * spec.length_scale * res0.c_ref)], freqs=[10.0, 14.0])
-    write_modal_hdf5(rigid, tmp_path / "modes.h5", mode="w")
+    _rigid_tail_modes(tmp_path / "modes.h5")
     path = _coarse_cases(tmp_path, tmp_path / "modes.h5")
     d = yaml.safe_load(path.read_text())
     d["flutter"]["dlm"] = dict(n_span=6, n_chord=4, n_k=8)
