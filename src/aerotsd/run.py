@@ -559,7 +559,7 @@ def execute(res: RunResult, log=None) -> RunResult:
     finally:
         res.stats = dict(wall_time_s=time.perf_counter() - t0, nodes=sum(b.grid.n_nodes for b in res.blocks),
                          grid_shape=list(res.grid.shape), version=__version__,
-                         steady_iterations=res.steady.iterations,
+                         steady_iterations=res.steady.iterations, steady_restarts=len(res.steady.restarts),
                          forced_steps=res.forced.steps if res.forced else 0,
                          blocks={b.name: dict(grid_shape=list(b.grid.shape), nodes=b.grid.n_nodes) for b in res.blocks})
     return res

@@ -2,6 +2,7 @@
 
 import textwrap
 
+import numpy as np
 import pytest
 
 from aerotsd.cli import main
@@ -53,13 +54,13 @@ grid: {n_chord: 40, n_span: 1, dz0: 0.0125, x_upstream: 20, x_downstream: 20, z_
        cluster_le: 0.3, cluster_te: 0.3, stretch_x: 1.12, stretch_z: 1.12}
 run:
   kind: steady
-  steady: {max_iter: 400, s_max: 400}
+  steady: {max_iter: 400, s_max: 400, restarts: 0}
 """
 
 
 def test_diverging_run_reports_where_and_keeps_results(tmp_path, capsys):
-    """A pseudo time step far too large for M = 0.1 (the default would be 10) makes the AF
-    iteration diverge: the run stops with the step,
+    """A pseudo time step far too large for M = 0.1 (the default would be 10), no restarts, makes
+    the AF iteration diverge: the run stops with the step,
     iteration, block and grid index and a hint, and results.h5 keeps the residual history."""
     from aerotsd.io.results import read_results
 
@@ -71,3 +72,26 @@ def test_diverging_run_reports_where_and_keeps_results(tmp_path, capsys):
     r = read_results(tmp_path / "out" / "results.h5")
     assert r["attrs"]["status"] == "diverged" and "diverged" in r["attrs"]["error"]
     assert r["steady/rms"].size > 10           # the history up to the failure
+
+
+def test_pseudo_step_restarts_recover_the_steady_solution(tmp_path, capsys):
+    """The same too-large pseudo step with the default restarts: each blow-up (residual 1000 times
+    its lowest) goes back to the lowest-residual state with s_max halved; three halvings (400 to
+    50) converge, to the lift of a run started with s_max = 50 (both converged to a 1e-5 residual
+    drop: CL to 1e-4 relative)."""
+    import json
+
+    from aerotsd.io.results import read_results
+
+    runs = {}
+    for tag, steady in (("restarted", "max_iter: 1000, s_max: 400"), ("direct", "max_iter: 1000, s_max: 50")):
+        text = DIVERGING.replace("max_iter: 400, s_max: 400, restarts: 0", steady)
+        p = tmp_path / f"{tag}.yaml"
+        p.write_text(textwrap.dedent(text))
+        assert main(["run", str(p), "-o", str(tmp_path / tag), "-q"]) == 0
+        runs[tag] = read_results(tmp_path / tag / "results.h5")
+    stats = json.loads(runs["restarted"]["attrs"]["run_stats"])
+    assert stats["steady_restarts"] == 3
+    assert json.loads(runs["direct"]["attrs"]["run_stats"])["steady_restarts"] == 0
+    cl = {k: float(np.asarray(r["steady/cl"]).sum()) for k, r in runs.items()}
+    assert abs(cl["restarted"] - cl["direct"]) < 1e-4 * abs(cl["direct"])

@@ -125,9 +125,10 @@ def checkpoint_path(outdir, mach: float) -> Path:
 
 #: parts of a resolved flutter case that cannot change a point's responses: the other points, the
 #: doublet-lattice settings, the experiment table and the outputs (adding a Mach point to a case
-#: keeps the checkpoints of the others)
+#: keeps the checkpoints of the others), and the steady restarts (they change how the steady solve
+#: reaches its state, not the state beyond steady.tol, and act only where it would have diverged)
 NOT_IN_FINGERPRINT = (("flutter", "points"), ("flutter", "mach"), ("flutter", "dlm"), ("flutter", "experiment"),
-                      ("flutter", "experiment_label"), ("output",))
+                      ("flutter", "experiment_label"), ("output",), ("steady", "restarts"))
 
 
 def fingerprint(case_yaml: str, point) -> str:

@@ -185,6 +185,9 @@ class SteadyRun(_Model):
         "auto", description="pseudo-time iteration or time marching to the steady state; auto: time for M >= 1")
     time_step: float = Field(0.5, gt=0.0, le=5.0, description="method time: physical step in c_r/U")
     inner: int = Field(12, ge=1, le=100, description="method time: internal iterations per step")
+    restarts: int = Field(4, ge=0, le=20, description="method pseudo: on a blow-up (residual 1000 times its lowest) "
+                                                      "go back to the lowest-residual state with s_max halved, at most "
+                                                      "this many times")
 
 
 class Motion(_Model):

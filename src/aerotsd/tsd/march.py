@@ -33,6 +33,7 @@ class SteadyControls:
     s_max: float | None = None     # default: 1000 M^2 within [10, 400] (larger diverges at low Mach)
     cycle: int = 8
     growth_limit: float = 1e6      # residual growth over the initial one that counts as divergence
+    restarts: int = 4              # method "pseudo": s_max halvings on a blow-up (_steady_loop)
     method: str = "auto"           # "pseudo", "time" or "auto" (time for M >= 1)
     time_step: float = 0.5         # method "time": physical step in c_r/U
     inner: int = 12                # method "time": internal iterations per step (two dual-time cycles)
@@ -55,6 +56,7 @@ class SteadyHistory:
     wall_time: float = 0.0
     time_step: float | None = None   # method "time": the final step (halved while inner iterations stall)
     block_drop: tuple = ()           # several blocks: each block's residual over its first one
+    restarts: list = field(default_factory=list)   # pseudo: (iteration, back to, s_max factor) per restart
 
 
 def _grid_extremes(solver) -> tuple[float, float]:
@@ -180,13 +182,49 @@ def _time_march_loop(solver, c, h, sch, log):
     solver.reset_history()
 
 
+# Pseudo-time restarts: a residual RESTART_GROWTH times the lowest one so far is an instability
+# of the largest pseudo steps (a mode amplified every cycle: horizontal tail alone at M = 0.5 with
+# s_max = 100 fell to 4e-5 in 120 iterations, then grew fivefold per cycle at the tip's leading
+# edge; with s_max = 10 it converged in 188); the healthy cycle swings the residual by 1.3 at most.
+RESTART_GROWTH = 1e3
+
+
 def _steady_loop(solver, c, h, dts, sch, log):
     """Pseudo-time iterations until the RMS residual has dropped by ``c.tol``; with several
-    blocks, until it has in every block (each against its own first residual)."""
+    blocks, until it has in every block (each against its own first residual).
+
+    On a blow-up (residual RESTART_GROWTH times its lowest, or a non-finite update) the iteration
+    goes back to the state of the lowest residual with the largest pseudo step halved (the steady
+    state does not depend on it), at most ``c.restarts`` times; then it stops with the error.
+    """
     r_first = None
     b_first = None
+    best = None                  # (rms, iteration, state) of the lowest residual so far
+    s_scale, restarts = 1.0, 0
+    s_min = float(dts[0])
+
+    def restart(it, rms, argmax):
+        nonlocal dts, s_scale, restarts
+        if best is None or restarts >= c.restarts:
+            return False
+        restarts += 1
+        s_scale *= 0.5
+        # pseudo steps dt ~ sqrt(s): halving s_max rescales the top of the cycle by 1/sqrt(2)
+        dts = np.geomspace(s_min, max(float(dts[-1]) / np.sqrt(2.0), s_min), c.cycle)
+        solver.set_state(best[2])
+        h.restarts.append((it, best[1], s_scale))
+        if log:
+            log(f"  iter {it:5d}  rms {rms:.3e} at {argmax}: grew {rms / best[0]:.0f}-fold over its lowest; "
+                f"back to iteration {best[1]}, largest pseudo step x{s_scale:g}")
+        return True
+
     for it in range(c.max_iter):
-        info = solver.iterate(float(dts[it % c.cycle]), sch, steady=True)
+        try:
+            info = solver.iterate(float(dts[it % c.cycle]), sch, steady=True)
+        except SolverDivergence as e:
+            if restart(it, float("inf"), e.index):
+                continue
+            raise
         h.rms.append(info.rms)
         h.max.append(info.max)
         h.iterations = it + 1
@@ -195,9 +233,14 @@ def _steady_loop(solver, c, h, dts, sch, log):
             b = np.array(info.block_rms)
             b_first = b if b_first is None else b_first
             h.block_drop = tuple(float(v) for v in b / np.where(b_first > 0, b_first, 1.0))
-        if r_first > 0 and info.rms > c.growth_limit * r_first:
+        if best is not None and not info.rms <= RESTART_GROWTH * best[0]:
+            if restart(it, info.rms, info.argmax):
+                continue
+        if r_first > 0 and not info.rms <= c.growth_limit * r_first:
             raise SolverDivergence(info.block or solver.name, 0, it, info.argmax, info.rms,
                                    "lower steady.s_max (the largest pseudo time step)")
+        if best is None or info.rms < best[0]:
+            best = (info.rms, it, solver.get_state())
         if log and it % 100 == 0:
             log(f"  iter {it:5d}  rms {info.rms:.3e}  max {info.max:.3e} at {info.argmax}")
         done = max(h.block_drop) < c.tol if info.block_rms else info.rms < c.tol * r_first
