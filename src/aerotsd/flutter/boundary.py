@@ -46,6 +46,25 @@ _EXTRA_COLUMNS = ("status", "density_kg_m3", "search", "altitude_m", "eas_m_s", 
                   "wall_time_s", "mean_response_time_s", "message")
 
 
+def worker_pool(workers: int) -> ProcessPoolExecutor:
+    """Spawned worker processes that end when this process ends, however it ends (a killed parent
+    otherwise leaves its workers computing and writing checkpoints that a new run also writes)."""
+    return ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn"),
+                               initializer=_exit_with_parent, initargs=(os.getpid(),))
+
+
+def _exit_with_parent(parent: int, poll_s: float = 1.0) -> None:
+    """Worker initializer: a daemon thread ends the worker once ``parent`` is gone."""
+    import threading
+
+    def watch():
+        while os.getppid() == parent:
+            _time.sleep(poll_s)
+        os._exit(1)
+
+    threading.Thread(target=watch, daemon=True, name="exit-with-parent").start()
+
+
 def load_structure(spec, base_dir: Path | None = None):
     """The :class:`~aerotsd.structure.ModalModel` of a ``structure`` section, damping set from g."""
     from ..structure import compute_modes, read_f06_modes, read_modal_hdf5, read_modes_csv
@@ -383,7 +402,7 @@ def run_flutter_case(case, base_dir, outdir, *, mach: list[float] | None = None,
         results = [solve_point(case, base_dir, p, model, verbose=verbose, checkpoint=checkpoint_path(outdir, p.mach),
                                resume=resume) for p in track]
     else:
-        with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as ex:
+        with worker_pool(workers) as ex:
             futs = [ex.submit(solve_point, case, base_dir, p, model, threads=threads, verbose=verbose,
                               checkpoint=checkpoint_path(outdir, p.mach), resume=resume) for p in points]
             results = _collect(points, futs)
