@@ -1,6 +1,6 @@
 """Runs that survive faults (issue 14): a flutter sweep killed with SIGKILL in the middle of a
 response and resumed, a Dask worker killed during a sweep, an output folder that cannot be
-written, a full disk, and numerical divergence of steady, forced and aeroelastic runs.
+written, a full disk, and numerical divergence of steady (one block and two), forced and aeroelastic runs.
 
 The flutter case is the tiny coarse one of the CLI tests (10 x 5 wing cells, 8 steps per period):
 not accurate, but deterministic, which is what these tests need (seconds per Mach point).
@@ -322,3 +322,63 @@ def test_aeroelastic_divergence_reports_where_and_keeps_history():
     assert block == "wing" and len(h.q) >= 1 and len(h.q) == step - 1
     assert all(0 <= i < m for i, m in zip(idx, prob.grid.shape))
     assert np.all(np.isfinite(np.array(h.q)))
+
+
+# the two-block tail of tests/unit/test_multiblock_case.py (coarse: 17,744 nodes, about 2 s a run)
+TAIL = """
+name: tail
+flow: {mach: 0.95}
+blocks:
+  - name: horizontal
+    surfaces:
+      - {name: ht_left, planform: {aspect_ratio: 2.42, taper_ratio: 0.2, sweep_le_deg: 45.0}, section: biconvex 5%,
+         n_span: 3, root: [0.0, -0.2], side: left, pivot: 0.5}
+      - {name: hfus, planform: {root_chord: 1.0, tip_chord: 1.0, semispan: 0.4}, root: [0.0, -0.2], n_span: 2}
+      - {name: ht_right, planform: {aspect_ratio: 2.42, taper_ratio: 0.2, sweep_le_deg: 45.0}, section: biconvex 5%,
+         n_span: 3, root: [0.0, 0.2], pivot: 0.5}
+    grid: {n_chord: 8, x_upstream: 6.0, x_downstream: 7.0, z_far: 3.0, dz0: 0.04, y_outboard: 2.0,
+           stretch_x: 1.3, stretch_y: 1.3, stretch_z: 1.3}
+    faces: {ymin: farfield}
+  - name: vertical
+    orientation: vertical
+    origin: [0.0, 0.0, 0.15]
+    surfaces:
+      - {name: vfus, planform: {root_chord: 1.2, tip_chord: 1.2, semispan: 0.2}, root: [-0.33, 0.0], n_span: 2}
+      - {name: fin, planform: {aspect_ratio: 2.63, taper_ratio: 0.3, sweep_le_deg: 43.0, root_chord: 1.2},
+         section: biconvex 5%, root: [-0.33, 0.2], n_span: 3}
+    grid: {n_chord: 8, x_upstream: 4.0, x_downstream: 5.0, z_far: 2.5, dz0: 0.04, y_outboard: 1.0,
+           stretch_x: 1.3, stretch_y: 1.3, stretch_z: 1.3}
+interfaces:
+  - {faces: [horizontal.zmax, vertical.ymin]}
+run:
+  kind: steady
+  steady: {max_iter: 400, s_max: 1.0e5, restarts: 0}
+output: {plots: false}
+"""
+
+
+def test_multiblock_steady_divergence_reports_block_and_keeps_every_block(tmp_path, capsys):
+    """The two-block tail at M = 0.95 with a largest pseudo step of 1e5 (the default with
+    interfaces is 10) and no restarts diverges (residual 1e6 times its first): exit 3, the message
+    names the block, the iteration and a grid index inside that block's grid, and results.h5 keeps
+    every block's grid and potential and the residual history of every iteration up to the
+    failure (status diverged)."""
+    from aerotsd.io.results import read_results
+
+    p = tmp_path / "tail.yaml"
+    p.write_text(textwrap.dedent(TAIL))
+    rc = main(["run", str(p), "-o", str(tmp_path / "out"), "-q"])
+    err = capsys.readouterr().err
+    assert rc == 3 and "Traceback" not in err, err
+    block, step, idx = _where(err)
+    it = int(re.search(r"internal iteration (\d+)", err).group(1))
+    assert block in ("horizontal", "vertical") and step == 0 and it >= 1       # pseudo time: no time step
+    r = read_results(tmp_path / "out" / "results.h5")
+    assert r["attrs"]["status"] == "diverged" and f"block '{block}'" in r["attrs"]["error"]
+    shape = r[f"blocks/{block}/solution/phi"].shape
+    assert all(0 <= i < m for i, m in zip(idx, shape)), (idx, shape)
+    for b in ("horizontal", "vertical"):
+        assert r[f"blocks/{b}/solution/phi"].shape == tuple(r[f"blocks/{b}/grid/{a}"].size for a in ("xi", "y", "z"))
+    rms = np.asarray(r["steady/rms"])
+    assert rms.size == it + 1 and np.all(np.isfinite(rms[:-1]))          # every iteration, the failing one last
+    assert rms[-1] > 1e6 * rms[0] and "lower steady.s_max" in err
