@@ -1,6 +1,6 @@
 """Runs that survive faults (issue 14): a flutter sweep killed with SIGKILL in the middle of a
 response and resumed, a Dask worker killed during a sweep, an output folder that cannot be
-written, a full disk, and numerical divergence of steady (one block and two), forced and aeroelastic runs.
+written, a full disk, and numerical divergence of forced, aeroelastic and two-block steady runs (one block: tests/unit/test_case_errors.py).
 
 The flutter case is the tiny coarse one of the CLI tests (10 x 5 wing cells, 8 steps per period):
 not accurate, but deterministic, which is what these tests need (seconds per Mach point).

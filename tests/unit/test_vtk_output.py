@@ -162,9 +162,20 @@ for path in sys.argv[1:]:
         cd, pd = ds.GetCellData(), ds.GetPointData()
         arrs = {a.GetName(): list(a.GetRange(-1 if a.GetNumberOfComponents() > 1 else 0))
                 for a in [cd.GetArray(k) for k in range(cd.GetNumberOfArrays())] + [pd.GetArray(k) for k in range(pd.GetNumberOfArrays())]}
-        out[name + "/" + blk.GetMetaData(j).Get(data.NAME())] = dict(cells=ds.GetNumberOfCells(), arrays=arrs)
+        out[name + "/" + blk.GetMetaData(j).Get(data.NAME())] = dict(cells=ds.GetNumberOfCells(), arrays=arrs,
+                                                                    bounds=list(ds.GetBounds()))
   print("JSON" + json.dumps(out))
 """
+
+
+def _pvpython(tmp_path, *paths):
+    """ParaView's listing of each .vtm: {block/piece: {cells, arrays: {name: [min, max]}, bounds}}."""
+    (tmp_path / "list.py").write_text(PV_SCRIPT)
+    proc = subprocess.run(["pvpython", "--force-offscreen-rendering", str(tmp_path / "list.py"), *map(str, paths)],
+                          capture_output=True, text=True, timeout=300)
+    lines = [ln for ln in proc.stdout.splitlines() if ln.startswith("JSON")]
+    assert len(lines) == len(paths), proc.stdout + proc.stderr
+    return [json.loads(ln[4:]) for ln in lines]
 
 
 @pytest.mark.skipif(shutil.which("pvpython") is None, reason="ParaView (pvpython) not installed")
@@ -174,12 +185,7 @@ def test_paraview_opens_the_collection(tmp_path, pitch_run):
     g = _grid()
     phi = np.random.default_rng(2).standard_normal(g.shape)
     path = write_vtm(_two_blocks(g, phi), tmp_path / "tail.vtm")
-    (tmp_path / "list.py").write_text(PV_SCRIPT)
-    proc = subprocess.run(["pvpython", "--force-offscreen-rendering", str(tmp_path / "list.py"), str(path),
-                           str(pitch_run / "solution.vtm")], capture_output=True, text=True, timeout=300)
-    lines = [ln for ln in proc.stdout.splitlines() if ln.startswith("JSON")]
-    assert len(lines) == 2, proc.stdout + proc.stderr
-    got, run = (json.loads(ln[4:]) for ln in lines)
+    got, run = _pvpython(tmp_path, path, pitch_run / "solution.vtm")
     assert sorted(got) == ["htail/surface", "htail/volume", "vtail/surface", "vtail/volume"]
     n_wing = int((g.surf == WING).sum())
     cp = np.arange(g.ni * g.nj, dtype=float).reshape(g.ni, g.nj)[g.surf == WING]
@@ -219,3 +225,106 @@ def test_flutter_modes_vtk(tmp_path):
         h = surf.cell_data[f"mode{r + 1}_h"][0]
         np.testing.assert_array_equal(nodes.point_data[f"mode{r + 1}"][:, 2], model.mode_shapes[r, :, 2])
         assert np.abs(h).max() <= 1.1 * np.abs(w).max() and np.abs(h).max() >= 0.5 * np.abs(w).max()
+
+
+# The seed's tail in two blocks (examples/tail/steady_M095.yaml's layout), coarse: 17,744 nodes,
+# 60 pseudo-time iterations (not converged: these tests check placement and fields, not the flow).
+TAIL = """
+name: tail
+flow: {mach: 0.95}
+blocks:
+  - name: horizontal
+    surfaces:
+      - {name: ht_left, planform: {aspect_ratio: 2.42, taper_ratio: 0.2, sweep_le_deg: 45.0}, section: biconvex 5%,
+         n_span: 3, root: [0.0, -0.2], side: left, pivot: 0.5}
+      - {name: hfus, planform: {root_chord: 1.0, tip_chord: 1.0, semispan: 0.4}, root: [0.0, -0.2], n_span: 2}
+      - {name: ht_right, planform: {aspect_ratio: 2.42, taper_ratio: 0.2, sweep_le_deg: 45.0}, section: biconvex 5%,
+         n_span: 3, root: [0.0, 0.2], pivot: 0.5}
+    grid: {n_chord: 8, x_upstream: 6.0, x_downstream: 7.0, z_far: 3.0, dz0: 0.04, y_outboard: 2.0,
+           stretch_x: 1.3, stretch_y: 1.3, stretch_z: 1.3}
+    faces: {ymin: farfield}
+  - name: vertical
+    orientation: vertical
+    origin: [0.0, 0.0, 0.15]
+    surfaces:
+      - {name: vfus, planform: {root_chord: 1.2, tip_chord: 1.2, semispan: 0.2}, root: [-0.33, 0.0], n_span: 2}
+      - {name: fin, planform: {aspect_ratio: 2.63, taper_ratio: 0.3, sweep_le_deg: 43.0, root_chord: 1.2},
+         section: biconvex 5%, root: [-0.33, 0.2], n_span: 3}
+    grid: {n_chord: 8, x_upstream: 4.0, x_downstream: 5.0, z_far: 2.5, dz0: 0.04, y_outboard: 1.0,
+           stretch_x: 1.3, stretch_y: 1.3, stretch_z: 1.3}
+interfaces:
+  - {faces: [horizontal.zmax, vertical.ymin]}
+run: {steady: {max_iter: 60}}
+output: {plots: false}
+"""
+
+
+@pytest.fixture(scope="module")
+def tail_run(tmp_path_factory):
+    d = tmp_path_factory.mktemp("vtk_tail")
+    (d / "tail.yaml").write_text(textwrap.dedent(TAIL))
+    assert main(["run", str(d / "tail.yaml"), "-o", str(d / "out"), "-q", "--vtk"]) == 0
+    return d / "out"
+
+
+def _tail_extents():
+    """Semispans (root chords) of one horizontal tail and of the fin, from their planforms."""
+    from aerotsd.geometry import Planform
+
+    return (Planform.from_aspect_ratio(2.42, 0.2, 45.0, root_chord=1.0).semispan,
+            Planform.from_aspect_ratio(2.63, 0.3, 43.0, root_chord=1.2).semispan)
+
+
+def test_tail_vtk_places_both_blocks_in_the_global_frame(tail_run):
+    """Each block's surface holds its WING cells with results.h5's Cp, its volume results.h5's phi.
+    Horizontal block (its ymin face far field: the surface starts at span node j0 > 0): the
+    surface lies in z = 0 and spans y = +-(0.2 + s_ht), the tip leading and trailing edges at
+    x = s_ht tan 45 and that + 0.2 (s_ht = 0.726 of aspect ratio 2.42, taper 0.2).
+    Vertical block (origin z = 0.15, span along global z): the surface lies in y = 0 and runs from
+    z = 0.15 to 0.15 + 0.2 (fuselage strip) + s_fin, the fin tip's leading edge at x = -0.33 +
+    s_fin tan 43. Tolerance 1e-12: corners are computed from the same mapping in float64."""
+    s_ht, s_fin = _tail_extents()
+    r = read_results(tail_run / "results.h5")
+    mb = read_vtm(tail_run / "solution.vtm")
+    assert list(mb) == ["horizontal", "vertical"]
+    for b in mb:
+        assert set(mb[b]) == {"surface", "volume"}
+        surf, on = mb[b]["surface"], r[f"blocks/{b}/grid/surf"] == WING
+        assert surf.cells_dict["quad"].shape[0] == on.sum()
+        np.testing.assert_array_equal(surf.cell_data["cp_upper"][0], r[f"blocks/{b}/steady/cp_up"][on])
+        np.testing.assert_array_equal(surf.cell_data["cp_lower"][0], r[f"blocks/{b}/steady/cp_lo"][on])
+        np.testing.assert_array_equal(mb[b]["volume"].point_data["phi"], r[f"blocks/{b}/solution/phi"].ravel())
+    h = mb["horizontal"]["surface"].points
+    assert np.all(h[:, 2] == 0.0)
+    np.testing.assert_allclose([h[:, 1].min(), h[:, 1].max()], [-(0.2 + s_ht), 0.2 + s_ht], rtol=0, atol=1e-12)
+    tip = h[np.abs(h[:, 1]) > 0.2 + s_ht - 1e-12]
+    np.testing.assert_allclose([tip[:, 0].min(), tip[:, 0].max()], [s_ht, s_ht + 0.2], rtol=0, atol=1e-12)
+    v = mb["vertical"]["surface"].points
+    assert np.all(np.abs(v[:, 1]) < 1e-12)
+    np.testing.assert_allclose([v[:, 2].min(), v[:, 2].max()], [0.15, 0.35 + s_fin], rtol=0, atol=1e-12)
+    top = v[v[:, 2] > 0.35 + s_fin - 1e-12]
+    np.testing.assert_allclose(top[:, 0].min(), -0.33 + s_fin * np.tan(np.radians(43.0)), rtol=0, atol=1e-12)
+
+
+@pytest.mark.skipif(shutil.which("pvpython") is None, reason="ParaView (pvpython) not installed")
+def test_paraview_opens_the_tail_collection(tmp_path, tail_run):
+    """ParaView's own reader opens the two-block tail's solution.vtm and lists both blocks (surface
+    and volume each) and every field, with the cell counts written; in its bounds the vertical
+    block's surface is flat in y (extent below 1e-12) and spans the fin's height in z (0.2 + s_fin
+    above the interface plane z = 0.15), the horizontal one flat in z and spanning +-(0.2 + s_ht)."""
+    s_ht, s_fin = _tail_extents()
+    (got,) = _pvpython(tmp_path, tail_run / "solution.vtm")
+    assert sorted(got) == ["horizontal/surface", "horizontal/volume", "vertical/surface", "vertical/volume"]
+    r = read_results(tail_run / "results.h5")
+    for b in ("horizontal", "vertical"):
+        assert set(got[f"{b}/surface"]["arrays"]) == {"cp_upper", "cp_lower", "delta_cp"}
+        assert set(got[f"{b}/volume"]["arrays"]) == {"phi", "velocity"}
+        assert got[f"{b}/surface"]["cells"] == int((r[f"blocks/{b}/grid/surf"] == WING).sum())
+        ni, nj, nk = r[f"blocks/{b}/solution/phi"].shape
+        assert got[f"{b}/volume"]["cells"] == (ni - 1) * (nj - 1) * (nk - 1)
+        phi = r[f"blocks/{b}/solution/phi"]
+        assert got[f"{b}/volume"]["arrays"]["phi"] == [phi.min(), phi.max()]
+    x0, x1, y0, y1, z0, z1 = got["vertical/surface"]["bounds"]
+    assert y1 - y0 < 1e-12 and abs(z0 - 0.15) < 1e-12 and abs(z1 - (0.35 + s_fin)) < 1e-12
+    x0, x1, y0, y1, z0, z1 = got["horizontal/surface"]["bounds"]
+    assert z1 - z0 < 1e-12 and abs(y0 + 0.2 + s_ht) < 1e-12 and abs(y1 - 0.2 - s_ht) < 1e-12

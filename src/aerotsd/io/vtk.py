@@ -69,20 +69,21 @@ def surface_mesh(b: VTKBlock):
 
     g = b.grid
     ia, ib = g.i_le, g.i_te + 1            # WING node columns ia..ib-1, faces ia..ib
-    nj = g.j_tip
+    j0, nj = g.j0, g.j_tip                 # surface span nodes j0..j0+nj-1, faces j0..j0+nj
+    jf = slice(j0, j0 + nj + 1)
     xi_f = g.xi_f[ia:ib + 1]
     # corners on the span faces: x = a_f + xi + (b_f - 1) S(xi) (the mapping at the span faces)
     S = shear_S(xi_f, g.shear_length)
-    X = g.a_f[None, :nj + 1] + xi_f[:, None] + (g.b_f[None, :nj + 1] - 1.0) * S[:, None]   # [nI+1, nJ+1]
-    Y = np.broadcast_to(g.y_f[None, :nj + 1], X.shape)
+    X = g.a_f[None, jf] + xi_f[:, None] + (g.b_f[None, jf] - 1.0) * S[:, None]   # [nI+1, nJ+1]
+    Y = np.broadcast_to(g.y_f[None, jf], X.shape)
     pts = b.to_global(np.stack([X.ravel(), Y.ravel(), np.zeros(X.size)], axis=1))
     nI = ib - ia
     ii, jj = np.meshgrid(np.arange(nI), np.arange(nj), indexing="ij")
     p0 = (ii * (nj + 1) + jj).ravel()
     quads = np.stack([p0, p0 + nj + 1, p0 + nj + 2, p0 + 1], axis=1)   # counter-clockwise seen from +z_b
-    on = g.surf[ia:ib, :nj] == WING
+    on = g.surf[ia:ib, j0:j0 + nj] == WING
     keep = on.ravel()
-    cell_data = {k: [np.asarray(v, float)[ia:ib, :nj].ravel()[keep]] for k, v in b.surface.items()}
+    cell_data = {k: [np.asarray(v, float)[ia:ib, j0:j0 + nj].ravel()[keep]] for k, v in b.surface.items()}
     return meshio.Mesh(pts, [("quad", quads[keep])], cell_data=cell_data)
 
 
