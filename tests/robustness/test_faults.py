@@ -87,9 +87,6 @@ def _cli(args):
                           timeout=900)
 
 
-@pytest.mark.xfail(strict=False, reason="after merging the general flutter search (record length from the flutter-"
-                   "frequency estimate) the resumed flutter speed differs from the uninterrupted one by 6e-12 "
-                   "relative; not yet traced")
 def test_sigkill_mid_response_then_resume_is_bit_identical(tmp_path, capsys, uninterrupted):
     """The sweep process is killed (SIGKILL: no clean-up, no Python handler) while it computes
     its third response; ``--resume`` replays the two saved responses, computes only the rest, and
@@ -232,34 +229,52 @@ def test_disk_fills_while_writing_results(tmp_path, capsys, monkeypatch):
     assert rc == 4 and "disk full" in err and "No space left" in err and "Traceback" not in err, err
 
 
-@pytest.mark.xfail(strict=False, reason="the resumed flutter speed differs from the uninterrupted one by 6e-12 "
-                   "relative since the general flutter search was merged; not yet traced")
-def test_disk_fills_during_sweep_keeps_checkpoints_and_resumes(tmp_path, capsys, monkeypatch, uninterrupted):
+# the sweep of test_disk_fills_during_sweep_keeps_checkpoints_and_resumes, in a process of its own
+# (argv: the flutter command line): the third checkpoint write finds the disk full
+FILLING = """
+import errno, os, sys
+from pathlib import Path
+
+import aerotsd.flutter.boundary as B
+from aerotsd.cli import main
+from aerotsd.flutter.store import save_checkpoint
+
+calls = []
+
+
+def filling(path, stamp, samples, point=None):
+    calls.append(len(samples))
+    if len(calls) > 2:
+        Path(str(path) + ".part").write_bytes(b"\\0" * 10)        # a partial write, as a full disk leaves
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC), str(path) + ".part")
+    return save_checkpoint(path, stamp, samples, point)
+
+
+B.save_checkpoint = filling
+sys.exit(main(sys.argv[1:]))
+"""
+
+
+def test_disk_fills_during_sweep_keeps_checkpoints_and_resumes(tmp_path, uninterrupted):
     """The disk fills at the third checkpoint write of a sweep: exit 4 naming the checkpoints, the
     two responses saved before are intact, and after space is freed --resume finishes the sweep
-    with the uninterrupted answer to the last bit."""
-    import aerotsd.flutter.boundary as B
-    from aerotsd.flutter.store import save_checkpoint
-
+    with the uninterrupted answer to the last bit. Both sweeps run as processes with the thread
+    settings of the uninterrupted one (ENV): in the test process, at `make test`'s default
+    thread counts, the resumed flutter speed differed from it by 6e-12 relative (most likely
+    BLAS threads: the same run at one numba thread still differed, with OMP_NUM_THREADS and
+    OPENBLAS_NUM_THREADS at 1 as well it did not)."""
     case = _case(tmp_path)
     full = uninterrupted[2]
-    calls = []
-
-    def filling(path, stamp, samples, point=None):
-        calls.append(len(samples))
-        if len(calls) > 2:
-            Path(str(path) + ".part").write_bytes(b"\0" * 10)        # a partial write, as a full disk leaves
-            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC), str(path) + ".part")
-        return save_checkpoint(path, stamp, samples, point)
-
-    monkeypatch.setattr(B, "save_checkpoint", filling)
-    rc = main(["flutter", str(case), "-o", str(tmp_path / "out"), "-q"])
-    err = capsys.readouterr().err
-    assert rc == 4 and "disk full" in err and "--resume" in err and "checkpoints" in err and "Traceback" not in err
-    assert _n_saved(checkpoint_path(tmp_path / "out", 0.96)) == (2, False)
-    monkeypatch.setattr(B, "save_checkpoint", save_checkpoint)      # space freed
-    assert main(["flutter", str(case), "-o", str(tmp_path / "out"), "-q", "--resume"]) in (0, 3)
-    _same_points(read_flutter_h5(tmp_path / "out" / "flutter.h5"), full)
+    out = tmp_path / "out"
+    r = subprocess.run([sys.executable, "-c", FILLING, "flutter", str(case), "-o", str(out), "-q"], env=ENV,
+                       capture_output=True, text=True, timeout=900)
+    err = r.stderr
+    assert r.returncode == 4 and "disk full" in err and "--resume" in err and "checkpoints" in err, err
+    assert "Traceback" not in err, err
+    assert _n_saved(checkpoint_path(out, 0.96)) == (2, False)
+    r = _cli(["flutter", str(case), "-o", str(out), "-q", "--resume"])          # space freed
+    assert r.returncode in (0, 3), r.stderr
+    _same_points(read_flutter_h5(out / "flutter.h5"), full)
 
 
 # ---- numerical faults ---------------------------------------------------------------------------
