@@ -56,7 +56,9 @@ def _run(args) -> int:
     nodes = (2 * g.n_chord + 40) * (g.n_span + 20) * 80
     check_output_folder(out, need_bytes=8 * nodes * (6 if args.vtk else 2))
     try:
-        res = run_case(case, base, out, log=None if args.quiet else print)
+        from .progress import Progress
+
+        res = run_case(case, base, out, log=None if args.quiet else print, progress=Progress(quiet=args.quiet))
     except OSError as exc:
         return _write_failure(exc, out, "the run finished but its results could not be saved")
     if args.vtk:

@@ -519,8 +519,18 @@ def configuration_record(res: RunResult, x_ref: float = 0.25):
     return record
 
 
-def execute(res: RunResult, log=None) -> RunResult:
-    """March the prepared case; on divergence the partial histories stay in ``res``."""
+def _rms_note(h: SteadyHistory) -> str:
+    if not h.rms:
+        return ""
+    return f"rms {h.rms[-1]:.2e}" + (", converged" if h.converged else "")
+
+
+def execute(res: RunResult, log=None, progress=None) -> RunResult:
+    """March the prepared case; on divergence the partial histories stay in ``res``. ``progress``
+    (an :class:`aerotsd.progress.Progress`) shows the steady iterations and the forced cycles."""
+    from .progress import SILENT
+
+    progress = progress or SILENT
     case = res.case
     t0 = time.perf_counter()
     cond = res.conditions
@@ -532,7 +542,10 @@ def execute(res: RunResult, log=None) -> RunResult:
             for bm in res.blocks:
                 bm.bc.base_up += np.radians(m.mean_deg) * bm.bc.shapes[0].slope
                 bm.bc.base_lo += np.radians(m.mean_deg) * bm.bc.shapes[0].slope
-        solve_steady(res.solver, cond, SteadyControls(**st.model_dump()), history=res.steady, log=log)
+        h = res.steady
+        with progress.stage("steady", total=st.max_iter, unit="iterations", count=lambda: h.iterations,
+                            note=lambda: _rms_note(h)):
+            solve_steady(res.solver, cond, SteadyControls(**st.model_dump()), history=h, log=log)
         _steady_loads(res)
         if log:
             log(f"steady: {res.steady.iterations} iterations, rms {res.steady.rms[-1]:.3e}, "
@@ -546,14 +559,17 @@ def execute(res: RunResult, log=None) -> RunResult:
                 motion = SinusoidalMotion(omega=2.0 * m.reduced_frequency, amplitude=np.array([amp]), mean=np.array([0.0]))
             else:
                 motion = StepMotion(amplitude=np.array([amp]), mean=np.array([0.0]), ramp=m.ramp)
-            res.forced = ForcedHistory()
+            res.forced = fh = ForcedHistory()
             x_ref = m.axis_x if m.kind == "pitch" else 0.25
-            run_forced(res.solver, cond, motion, steps_per_cycle=case.run.steps_per_cycle, n_cycles=case.run.cycles,
-                       n_harmonic_cycles=case.run.harmonic_cycles, dt=case.run.time_step, n_steps=case.run.steps,
-                       time_order=case.run.time_order,
-                       max_inner=case.run.max_inner, inner_tol=case.run.inner_tol,
-                       x_ref=x_ref, history=res.forced, log=log,
-                       record=configuration_record(res, x_ref) if res.multiblock else None)
+            shown = (dict(total=case.run.cycles, unit="cycles", count=lambda: fh.steps // case.run.steps_per_cycle)
+                     if m.law == "sinusoidal" else dict(total=case.run.steps, unit="steps", count=lambda: fh.steps))
+            with progress.stage("forced", note=lambda: f"CL {fh.CL[-1]:+.5f}" if fh.CL else "", **shown):
+                run_forced(res.solver, cond, motion, steps_per_cycle=case.run.steps_per_cycle, n_cycles=case.run.cycles,
+                           n_harmonic_cycles=case.run.harmonic_cycles, dt=case.run.time_step, n_steps=case.run.steps,
+                           time_order=case.run.time_order,
+                           max_inner=case.run.max_inner, inner_tol=case.run.inner_tol,
+                           x_ref=x_ref, history=res.forced, log=log,
+                           record=configuration_record(res, x_ref) if res.multiblock else None)
     except SolverDivergence as exc:
         res.error = str(exc)
     finally:
@@ -582,8 +598,9 @@ def _steady_loads(res: RunResult) -> None:
         res.steady_loads = ConfigurationLoads(CL=CL, CM=CM, surfaces=res.surface_loads)
 
 
-def run_case(case: Case, base_dir: Path | None, outdir: Path, log=None) -> RunResult:
-    """Prepare, march, write results.h5 and plots into ``outdir`` (also after a divergence)."""
+def run_case(case: Case, base_dir: Path | None, outdir: Path, log=None, progress=None) -> RunResult:
+    """Prepare, march, write results.h5 and plots into ``outdir`` (also after a divergence);
+    ``progress``: see :func:`execute`."""
     from .io.results import write_results
 
     res = prepare(case, base_dir)
@@ -593,7 +610,7 @@ def run_case(case: Case, base_dir: Path | None, outdir: Path, log=None) -> RunRe
         for itf in res.interfaces:
             log(f"  interface {itf.receiver.name}.{itf.face} <- {itf.donor.name}.{itf.donor_face}: {itf.method}, "
                 f"{100 * itf.covered:.0f} % of the face covered")
-    execute(res, log)
+    execute(res, log, progress)
     outdir.mkdir(parents=True, exist_ok=True)
     write_results(res, outdir / "results.h5")
     if case.output.plots and res.steady_loads is not None:

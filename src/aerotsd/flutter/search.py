@@ -46,6 +46,7 @@ import numpy as np
 
 from ..aeroelastic.coupling import AeroelasticHistory, SplinedModes, aeroelastic_response, block_solvers, spline_modes
 from ..aeroelastic.parts import modal_conditions, spline_modes_by_parts
+from ..progress import SILENT
 from ..tsd.boundary import SurfaceCondition
 from ..tsd.solver import SolverDivergence
 from .identify import IdentificationError, IdentifiedMode, logarithmic_decrement
@@ -381,11 +382,12 @@ class FlutterProblem:
         return cls(run, model, **kw)
 
     @classmethod
-    def from_case(cls, case, model, *, base_dir=None, log=None, **kw) -> "FlutterProblem":
-        """Prepare and converge the steady flow of ``case`` (an :class:`aerotsd.io.case.Case`)."""
+    def from_case(cls, case, model, *, base_dir=None, log=None, progress=None, **kw) -> "FlutterProblem":
+        """Prepare and converge the steady flow of ``case`` (an :class:`aerotsd.io.case.Case`);
+        ``progress`` (:class:`aerotsd.progress.Progress`) shows its iterations."""
         from ..run import execute, prepare
 
-        run = execute(prepare(case, base_dir), log=log)
+        run = execute(prepare(case, base_dir), log=log, progress=progress)
         return cls.from_run(run, model, **kw)
 
     @property
@@ -449,9 +451,10 @@ def inner_note(samples, max_inner: int) -> str | None:
 
 
 def response_damping(problem: FlutterProblem, velocity: float, log=None, *, density: float | None = None,
-                     f_estimate: float | None = None) -> DampingSample:
+                     f_estimate: float | None = None, progress=None) -> DampingSample:
     """Run one response at ``velocity`` (m/s) and ``density`` (default: the problem's) and return its
-    critical (least damped) mode; ``f_estimate`` sets the record (:meth:`FlutterProblem.time_step`).
+    critical (least damped) mode; ``f_estimate`` sets the record (:meth:`FlutterProblem.time_step`);
+    ``progress`` (:class:`aerotsd.progress.Progress`) shows its steps.
 
     A diverged flow solution or an unidentifiable record gives a sample with NaN damping and
     ``error`` set (no exception). Exception: when the flow diverges after at least one period of
@@ -469,7 +472,9 @@ def response_damping(problem: FlutterProblem, velocity: float, log=None, *, dens
     h = AeroelasticHistory()
     diverged = None
     try:
-        problem.response(velocity, history=h, density=rho, f_estimate=f_estimate)
+        with (progress or SILENT).stage(f"response M {problem.mach:.3f} V {velocity:.2f} m/s", total=n, unit="steps",
+                                        count=lambda: len(h.t), note=lambda: f"inner {h.inner[-1]}" if h.inner else ""):
+            problem.response(velocity, history=h, density=rho, f_estimate=f_estimate)
     except SolverDivergence as exc:
         diverged = f"flow diverged: {exc}"
     smp.history, smp.wall_time_s = h, _time.perf_counter() - t0
@@ -707,7 +712,7 @@ def find_flutter(problem: FlutterProblem, v_guess: float, *, growth: float = 1.1
                  damping_tol: float = 1e-3, speed_rtol: float = 5e-3, max_samples: int = 14,
                  b_s: float | None = None, omega_alpha: float | None = None, b_ref: float | None = None,
                  structural_g: float | None = None, search: str = "density", altitude_m: float | None = None,
-                 log=None, replay=None, on_sample=None) -> FlutterPoint:
+                 log=None, replay=None, on_sample=None, progress=None) -> FlutterPoint:
     """Flutter point of ``problem`` by :func:`find_zero_crossing` on the critical damping.
 
     ``search = "density"``: speed varied at the problem's Mach number and density (``altitude_m``,
@@ -725,6 +730,7 @@ def find_flutter(problem: FlutterProblem, v_guess: float, *, growth: float = 1.1
     Raises :class:`FlutterSearchError` (its ``samples`` hold the responses) when there is no point.
     ``replay(v) -> DampingSample | None``: a saved response at speed v, used instead of computing it
     (resuming from a checkpoint); ``on_sample(samples)`` is called after every response.
+    ``progress`` (:class:`aerotsd.progress.Progress`) shows the steps of every computed response.
     """
     from ..atmosphere import equivalent_airspeed
 
@@ -744,7 +750,7 @@ def find_flutter(problem: FlutterProblem, v_guess: float, *, growth: float = 1.1
         smp = replay(v) if replay is not None else None
         if smp is None:
             f_est = next((p.frequency_hz for p in reversed(samples) if math.isfinite(p.frequency_hz)), None)
-            smp = response_damping(problem, v, log=log, density=rho, f_estimate=f_est)
+            smp = response_damping(problem, v, log=log, density=rho, f_estimate=f_est, progress=progress)
         elif log:
             log(f"  M {M:.3f}  V {v:7.2f} m/s: damping {smp.damping_ratio:+.4f} (saved response)")
         smp.search_value, smp.density = float(x), float(rho)
