@@ -112,8 +112,10 @@ def _set_threads(n: int | None) -> None:
 
 
 def solve_point(case, base_dir, point, model, *, threads: int | None = None, verbose: bool = True,
-                checkpoint: Path | None = None, resume: bool = False) -> FlutterPoint:
+                checkpoint: Path | None = None, resume: bool = False, progress=None) -> FlutterPoint:
     """Steady solve + flutter search of one point; never raises: failures give status "failed".
+    ``progress`` (:class:`aerotsd.progress.Progress`, in-process only) shows the steady iterations
+    and the steps of every computed response.
 
     ``checkpoint``: file saved after every response and at the end (:mod:`.store`); with
     ``resume`` a finished point is taken from it and the saved responses of an unfinished one are
@@ -155,7 +157,8 @@ def solve_point(case, base_dir, point, model, *, threads: int | None = None, ver
         aero_base = base_dir if case.case is None else (Path(base_dir or ".") / case.case).parent
         prob = FlutterProblem.from_case(case.steady_case(point.mach), model, base_dir=aero_base, density=rho,
                                         mass_ratio=point.mass_ratio, settings=response_settings(f, point.mach), x0=s.x0,
-                                        parts=parts, length_scale=case.length_scale(), exclude=tuple(s.exclude))
+                                        parts=parts, length_scale=case.length_scale(), exclude=tuple(s.exclude),
+                                        progress=progress)
         levels = prob.pseudo_levels
         if log and levels and f.max_inner < levels:
             log(f"M {point.mach:.3f}: warning: max_inner = {f.max_inner} is less than one cycle of the "
@@ -169,7 +172,7 @@ def solve_point(case, base_dir, point, model, *, threads: int | None = None, ver
                           damping_tol=f.damping_tol, speed_rtol=f.speed_rtol, max_samples=f.max_samples,
                           b_s=f.b_s, omega_alpha=f.omega_alpha, b_ref=case.reference_semichord(),
                           structural_g=s.structural_g, search=point.search, altitude_m=point.altitude_m, log=log,
-                          replay=replay, on_sample=on_sample)
+                          replay=replay, on_sample=on_sample, progress=progress)
     except Exception as exc:   # noqa: BLE001 -- one failed point must not stop the others
         fp = FlutterPoint.failed(point, f"{type(exc).__name__}: {exc}", samples=getattr(exc, "samples", []),
                                  structural_g=s.structural_g)
@@ -381,7 +384,7 @@ def run_flutter_case(case, base_dir, outdir, *, mach: list[float] | None = None,
 
         track = (progress or SILENT).track(points, "flutter points", unit="Mach points", note=lambda p: f"M {p.mach:.3f}")
         results = [solve_point(case, base_dir, p, model, verbose=verbose, checkpoint=checkpoint_path(outdir, p.mach),
-                               resume=resume) for p in track]
+                               resume=resume, progress=progress) for p in track]
     else:
         with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as ex:
             futs = [ex.submit(solve_point, case, base_dir, p, model, threads=threads, verbose=verbose,
