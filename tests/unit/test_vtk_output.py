@@ -328,3 +328,40 @@ def test_paraview_opens_the_tail_collection(tmp_path, tail_run):
     assert y1 - y0 < 1e-12 and abs(z0 - 0.15) < 1e-12 and abs(z1 - (0.35 + s_fin)) < 1e-12
     x0, x1, y0, y1, z0, z1 = got["horizontal/surface"]["bounds"]
     assert z1 - z0 < 1e-12 and abs(y0 + 0.2 + s_ht) < 1e-12 and abs(y1 - 0.2 - s_ht) < 1e-12
+
+
+def test_tail_forced_run_writes_every_block_harmonics_and_cycle(tmp_path):
+    """The coarse tail with its horizontal tails pitching (one cycle of 8 steps: coarse, for the
+    files only): solution.vtm holds each block's first-harmonic Cp (results.h5's
+    forced/harmonics/<block>/cp_*), and cp_cycle.pvd 16 frames of both blocks, frame 0 = steady +
+    Re(Cp_1 q_1) (t = 0) per block, to round-off (1e-14 of Cp values of order 0.1-1)."""
+    import xml.etree.ElementTree as ET
+
+    text = TAIL.replace("run: {steady: {max_iter: 60}}", textwrap.dedent("""\
+        run:
+          kind: forced
+          steady: {max_iter: 60}
+          motion: {kind: pitch, surfaces: [ht_left, ht_right], amplitude_deg: 0.5, reduced_frequency: 0.2}
+          steps_per_cycle: 8
+          cycles: 1
+          max_inner: 3"""))
+    (tmp_path / "pitch.yaml").write_text(textwrap.dedent(text))
+    out = tmp_path / "out"
+    assert main(["run", str(tmp_path / "pitch.yaml"), "-o", str(out), "-q", "--vtk"]) == 0
+    r = read_results(out / "results.h5")
+    mb = read_vtm(out / "solution.vtm")
+    sets = ET.parse(out / "cp_cycle.pvd").getroot().findall("Collection/DataSet")
+    assert len(sets) == 16
+    f0 = read_vtm(out / sets[0].get("file"))
+    assert list(f0) == ["horizontal", "vertical"]
+    q1 = complex(r["forced/harmonics/q1_re"], r["forced/harmonics/q1_im"])
+    for b in ("horizontal", "vertical"):
+        on = r[f"blocks/{b}/grid/surf"] == WING
+        hg = f"forced/harmonics/{b}/"
+        surf = mb[b]["surface"]
+        np.testing.assert_array_equal(surf.cell_data["cp_upper_h1_re"][0], r[hg + "cp_up_re"][on])
+        np.testing.assert_array_equal(surf.cell_data["cp_lower_h1_im"][0], r[hg + "cp_lo_im"][on])
+        h = r[hg + "cp_up_re"] + 1j * r[hg + "cp_up_im"]
+        np.testing.assert_allclose(f0[b]["surface"].cell_data["cp_upper"][0],
+                                   (r[f"blocks/{b}/steady/cp_up"] + np.real(h * q1))[on], rtol=0, atol=1e-14)
+    assert np.abs(mb["horizontal"]["surface"].cell_data["delta_cp_h1_re"][0]).max() > 0.1   # the pitching tails

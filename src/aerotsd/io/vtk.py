@@ -190,18 +190,32 @@ def read_vtm(path) -> dict[str, dict]:
     return out
 
 
-# ---- today's single-block run ------------------------------------------------------------------
+# ---- a run: every block ---------------------------------------------------------------------------
 
-def _surface_arrays(res, b: int = 0) -> dict:
-    """Steady Cp of block ``b`` and, for a one-block sinusoidal run, the first-harmonic Cp."""
-    arr = {}
-    L = res.block_loads[b] if getattr(res, "block_loads", None) else res.steady_loads
-    if L is not None:
-        arr.update(cp_upper=L.cp_up, cp_lower=L.cp_lo, delta_cp=L.cp_lo - L.cp_up)
+def _harmonic_keys(res, b: int) -> tuple[str, str] | None:
+    """Keys of block ``b``'s first-harmonic Cp (upper, lower) in the forced harmonics, if any:
+    ``cp_up`` of a one-block run, ``<block>/cp_up`` of a configuration."""
     h = res.forced.harmonics if res.forced is not None else {}
     name = res.blocks[b].name if hasattr(res, "blocks") else None
-    keys = ("cp_up", "cp_lo") if "cp_up" in h else (f"{name}/cp_up", f"{name}/cp_lo")
-    if keys[0] in h and keys[1] in h:
+    for keys in (("cp_up", "cp_lo"), (f"{name}/cp_up", f"{name}/cp_lo")):
+        if keys[0] in h and keys[1] in h:
+            return keys
+    return None
+
+
+def _steady_block_loads(res, b: int):
+    return res.block_loads[b] if getattr(res, "block_loads", None) else res.steady_loads
+
+
+def _surface_arrays(res, b: int = 0) -> dict:
+    """Steady Cp of block ``b`` and, for a sinusoidal run, its first-harmonic Cp."""
+    arr = {}
+    L = _steady_block_loads(res, b)
+    if L is not None:
+        arr.update(cp_upper=L.cp_up, cp_lower=L.cp_lo, delta_cp=L.cp_lo - L.cp_up)
+    keys = _harmonic_keys(res, b)
+    if keys is not None:
+        h = res.forced.harmonics
         for side, k in zip(("upper", "lower"), keys):
             arr[f"cp_{side}_h1_re"], arr[f"cp_{side}_h1_im"] = np.real(h[k]), np.imag(h[k])
         d = h[keys[1]] - h[keys[0]]
@@ -220,25 +234,30 @@ def blocks_of_run(res) -> list[VTKBlock]:
 
 def write_run_vtk(res, outdir, *, frames_per_cycle: int = 16) -> list[Path]:
     """``outdir/solution.vtm`` (surface and volume of every block) and, for a sinusoidal forced
-    run, ``outdir/cp_cycle.pvd``: one cycle of the surface Cp rebuilt from its first harmonic,
-    Cp(t) = Cp_steady + Re(Cp_1 q_1 e^{i omega t}) (q_1 the motion's first harmonic)."""
+    run, ``outdir/cp_cycle.pvd``: one cycle of every block's surface Cp rebuilt from its first
+    harmonic, Cp(t) = Cp_steady + Re(Cp_1 q_1 e^{i omega t}) (q_1 the motion's first harmonic)."""
     outdir = Path(outdir)
     blocks = blocks_of_run(res)
     paths = [write_vtm(blocks, outdir / "solution.vtm")]
-    h = res.forced.harmonics if res.forced is not None else {}
     m = res.case.run.motion
-    if "cp_up" in h and res.steady_loads is not None and m is not None and m.law == "sinusoidal":
+    keys = [_harmonic_keys(res, b) for b in range(len(blocks))]
+    loads = [_steady_block_loads(res, b) for b in range(len(blocks))]
+    if (m is not None and m.law == "sinusoidal" and all(k is not None for k in keys)
+            and all(L is not None for L in loads)):
+        h = res.forced.harmonics
         omega = 2.0 * m.reduced_frequency
         q1 = complex(h.get("q1", 1.0))
-        L = res.steady_loads
         frames = []
         for n in range(frames_per_cycle):
             t = 2.0 * np.pi / omega * n / frames_per_cycle
             e = q1 * np.exp(1j * omega * t)
-            up = L.cp_up + np.real(h["cp_up"] * e)
-            lo = L.cp_lo + np.real(h["cp_lo"] * e)
-            frames.append((t, [VTKBlock(name=b.name, grid=b.grid, orientation=b.orientation, origin=b.origin,
-                                        surface=dict(cp_upper=up, cp_lower=lo, delta_cp=lo - up)) for b in blocks]))
+            fr = []
+            for b, (ku, kl), L in zip(blocks, keys, loads):
+                up = L.cp_up + np.real(h[ku] * e)
+                lo = L.cp_lo + np.real(h[kl] * e)
+                fr.append(VTKBlock(name=b.name, grid=b.grid, orientation=b.orientation, origin=b.origin,
+                                   surface=dict(cp_upper=up, cp_lower=lo, delta_cp=lo - up)))
+            frames.append((t, fr))
         paths.append(write_pvd(frames, outdir / "cp_cycle.pvd"))
     return paths
 
