@@ -128,11 +128,6 @@ def _flutter(args) -> int:
         if bad:
             raise CaseError(f"--models: {bad} not among the case's models {names}")
         case = case.model_copy(update=dict(models=[m for m in case.models if m.name in args.models]))
-    if (case.case is not None or case.models is not None) and args.vtk:
-        from .io.case import CaseError
-
-        raise CaseError(f"--vtk: takes a one-wing flutter case (geometry); {args.case} is a configuration "
-                        "(case or models)")
     out = Path(args.output) if args.output else Path(case.name)
     check_output_folder(out, need_bytes=2**20)
     t0 = time.perf_counter()
@@ -162,12 +157,13 @@ def _flutter(args) -> int:
     if args.vtk:
         from .io.vtk import write_modes_vtk
 
-        try:
-            p = write_modes_vtk(case, base, out / "modes.vtm")
-        except OSError as exc:
-            return _write_failure(exc, out, "the flutter outputs were written; the ParaView files are incomplete")
-        if not args.quiet:
-            print(f"wrote {p} (splined mode shapes, ParaView)")
+        for name, mc in case.model_cases():       # a case with models: OUTDIR/<model>/modes.vtm
+            try:
+                p = write_modes_vtk(mc, base, (out if case.models is None else out / name) / "modes.vtm")
+            except OSError as exc:
+                return _write_failure(exc, out, "the flutter outputs were written; the ParaView files are incomplete")
+            if not args.quiet:
+                print(f"wrote {p} (splined mode shapes, ParaView)")
     failed = [p for p in pts if p.status != "ok"]
     if not args.quiet:
         h5 = "flutter_dlm.h5" if args.aero == "dlm" else "flutter.h5"
@@ -248,8 +244,8 @@ def build_parser() -> argparse.ArgumentParser:
                          "(subsonic points, settings flutter.dlm), a cross-check in seconds")
     fl.add_argument("-q", "--quiet", action="store_true", help="no progress or log output")
     fl.add_argument("--vtk", action="store_true",
-                    help="also write OUTDIR/modes.vtm: the mode shapes splined onto the lifting surface and "
-                         "the structural nodes (ParaView)")
+                    help="also write OUTDIR/modes.vtm (OUTDIR/<model>/modes.vtm of a case with models): the mode "
+                         "shapes splined onto every lifting surface and the structural nodes (ParaView)")
     fl.set_defaults(func=_flutter)
     c = sub.add_parser("compare", help="compare the flutter of several models or runs (KEAS against Mach, "
                                          "responses overlaid at a common speed)")

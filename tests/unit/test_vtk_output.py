@@ -365,3 +365,65 @@ def test_tail_forced_run_writes_every_block_harmonics_and_cycle(tmp_path):
         np.testing.assert_allclose(f0[b]["surface"].cell_data["cp_upper"][0],
                                    (r[f"blocks/{b}/steady/cp_up"] + np.real(h * q1))[on], rtol=0, atol=1e-14)
     assert np.abs(mb["horizontal"]["surface"].cell_data["delta_cp_h1_re"][0]).max() > 0.1   # the pitching tails
+
+
+def _tail_flutter_helpers():
+    """_coarse_cases and _rigid_tail_modes of tests/regression/test_example_tail_flutter.py: the
+    tail's flutter case on a coarse grid with two rigid modes (no MYSTRAN needed)."""
+    import importlib.util
+
+    f = Path(__file__).resolve().parents[1] / "regression" / "test_example_tail_flutter.py"
+    spec = importlib.util.spec_from_file_location("tail_flutter_helpers", f)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod._coarse_cases, mod._rigid_tail_modes
+
+
+def test_tail_flutter_modes_vtk_splines_onto_every_block(tmp_path):
+    """modes.vtm of both models of the tail's flutter case (coarse grid; mode 1 the left horizontal
+    tail rotating on its pivot about the global y axis, mode 2 the rudder on its hinge). Combined
+    model: blocks horizontal, vertical and the structural nodes. Mode 1 on the horizontal block is
+    the rigid rotation itself, -(x - x_pivot) per radian in root chords, on every cell of the left
+    tail (the plate spline reproduces linear fields: to 1e-9 of its 0.7 root-chord peak) and zero
+    on the right one and on the fin; mode 2 (the rudder) moves fewer than half of the vertical
+    block's cells and no cell of the horizontal block. Horizontal-tail-only model: the fin is not
+    an aerodynamic surface, its block not in the file. The structural nodes: the model's, in root
+    chords (global frame, 1e-12)."""
+    from aerotsd.flutter.boundary import load_structure
+    from aerotsd.io.flutter_case import load_flutter_case
+    from aerotsd.io.vtk import write_modes_vtk
+
+    coarse_cases, rigid_tail_modes = _tail_flutter_helpers()
+    rigid_tail_modes(tmp_path / "modes.h5")
+    top, base = load_flutter_case(coarse_cases(tmp_path, tmp_path / "modes.h5"))
+    got = {name: read_vtm(write_modes_vtk(mc, base, tmp_path / name / "modes.vtm")) for name, mc in top.model_cases()}
+    mb = got["combined"]
+    assert list(mb) == ["horizontal", "vertical", "structure"]
+    assert list(got["ht_only"]) == ["horizontal", "structure"]
+    model = load_structure(top.structure, base).to_si()
+    combined = top.model_cases()[0][1]
+    L = combined.root_chord_m()                           # metres per root chord (1.6)
+    nodes = mb["structure"]["nodes"]
+    np.testing.assert_allclose(nodes.points, model.node_xyz / L, rtol=0, atol=1e-12)
+    moved = np.abs(model.mode_shapes[0, :, 2]) > 0
+    x_pivot = float(np.mean(model.node_xyz[moved, 0] + model.mode_shapes[0, moved, 2])) / L   # T3 = -(x - x_p)
+    h = mb["horizontal"]["surface"]
+    quads = h.cells_dict["quad"]
+    centre = h.points[quads].mean(axis=1)                 # cell centres (global, root chords)
+    left = centre[:, 1] < -0.2
+    m1 = h.cell_data["mode1_h"][0]
+    assert np.all(m1[~left] == 0.0) and np.abs(m1[left]).max() > 0.3
+    # the cell value sits at the node (x_node, y_node): compare with the rigid rotation there
+    from aerotsd.run import prepare
+
+    hb = prepare(combined.steady_case(0.9), base).blocks[0]
+    on = hb.grid.surf == WING
+    x_node = hb.grid.x_nodes()[on]
+    y_node = np.broadcast_to(hb.grid.y[None, :], on.shape)[on]
+    sel = y_node < -0.2
+    np.testing.assert_allclose(m1[sel], -(x_node[sel] - x_pivot), rtol=0, atol=1e-9)
+    assert np.all(mb["vertical"]["surface"].cell_data["mode1_h"][0] == 0.0)
+    assert np.all(h.cell_data["mode2_h"][0] == 0.0)
+    v = mb["vertical"]["surface"]
+    m2 = v.cell_data["mode2_h"][0]
+    assert np.abs(m2).max() > 0.01 and np.count_nonzero(m2) < 0.5 * m2.size

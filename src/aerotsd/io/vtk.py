@@ -265,31 +265,53 @@ def write_run_vtk(res, outdir, *, frames_per_cycle: int = 16) -> list[Path]:
 # ---- flutter: splined mode shapes ----------------------------------------------------------------
 
 def write_modes_vtk(case, base_dir, path) -> Path:
-    """``modes.vtm`` of a flutter case: the lifting surface with each mode splined onto it (cell
-    data ``mode1_h`` ... : deflection in root chords per unit generalised coordinate, as the flow
-    sees it) and the structural nodes (block ``structure``, point data ``mode1`` ... : T1 T2 T3 in
-    metres per unit coordinate, coordinates in root chords of the flow grid)."""
+    """``modes.vtm`` of a one-model flutter case: every block's lifting surfaces with each mode
+    splined onto them (cell data ``mode1_h`` ... : deflection along the block's z_b in root chords
+    per unit generalised coordinate, as the flow sees it) and the structural nodes (block
+    ``structure``, point data ``mode1`` ... : T1 T2 T3 in metres per unit coordinate, coordinates
+    in root chords), all in the global frame. One wing (``geometry``): splined as one surface;
+    a configuration (``case`` with ``structure.parts``): by parts onto every block, as the
+    flutter search does (:class:`aerotsd.flutter.search.FlutterProblem`)."""
     import meshio
 
-    from ..aeroelastic.coupling import spline_modes
     from ..flutter.boundary import load_structure
     from ..multiblock.block import rotation
     from ..run import prepare
 
+    if getattr(case, "models", None) is not None:
+        raise ValueError("write_modes_vtk: one model at a time (FlutterCase.model_cases)")
+    s = case.structure
     steady = case.steady_case(case.resolved_points()[0].mach)
-    run = prepare(steady, base_dir)
-    surface, grid, c_r = run.surface, run.grid, run.c_ref
-    model = load_structure(case.structure, base_dir).to_si()
-    x0 = case.structure.x0 if case.structure.x0 is not None else float(surface.planform.x_le[0])
-    sm = spline_modes(model, grid, c_r, x0)
-    Q = rotation(case.block.orientation)
-    blk = VTKBlock(name="wing", grid=grid, orientation=Q,
-                   surface={f"mode{r + 1}_h": s.h for r, s in enumerate(sm.shapes)})
-    path = write_vtm([blk], path, volume=False)
-    # the structural nodes as a point cloud beside the surface, in the same frame
-    xyz = np.column_stack([(model.node_xyz[:, 0] - x0) / c_r, model.node_xyz[:, 1] / c_r, model.node_xyz[:, 2] / c_r])
-    cloud = meshio.Mesh(blk.to_global(xyz), [("vertex", np.arange(len(xyz))[:, None])],
-                        point_data={f"mode{r + 1}": model.mode_shapes[r, :, :3] @ Q for r in range(model.n_modes)})
+    aero_base = base_dir if case.case is None else (Path(base_dir or ".") / case.case).parent
+    run = prepare(steady, aero_base)
+    model = load_structure(s, base_dir).to_si()
+    if s.parts is not None:
+        from ..aeroelastic.parts import parts_from_structure, spline_modes_by_parts
+
+        parts = parts_from_structure(Path(base_dir or ".") / s.parts)
+        bm = spline_modes_by_parts(model, run.blocks, parts, c_ref=float(run.c_ref), length_scale=case.length_scale(),
+                                   exclude=tuple(s.exclude))
+        blocks = [VTKBlock(name=b.name, grid=b.grid, orientation=rotation(b.orientation), origin=b.origin,
+                           surface={f"mode{r + 1}_h": sh.h for r, sh in enumerate(sm.shapes)})
+                  for b, sm in zip(run.blocks, bm.blocks)]
+        nodes = model.node_xyz / (case.length_scale() * float(run.c_ref))        # global, root chords
+        shapes = [model.mode_shapes[r, :, :3] for r in range(model.n_modes)]
+    else:
+        from ..aeroelastic.coupling import spline_modes
+
+        surface, grid, c_r = run.surface, run.grid, run.c_ref
+        x0 = s.x0 if s.x0 is not None else float(surface.planform.x_le[0])
+        sm = spline_modes(model, grid, c_r, x0)
+        Q = rotation(run.blocks[0].orientation)
+        blocks = [VTKBlock(name="wing", grid=grid, orientation=Q,
+                           surface={f"mode{r + 1}_h": sh.h for r, sh in enumerate(sm.shapes)})]
+        xyz = np.column_stack([(model.node_xyz[:, 0] - x0) / c_r, model.node_xyz[:, 1] / c_r, model.node_xyz[:, 2] / c_r])
+        nodes = blocks[0].to_global(xyz)
+        shapes = [model.mode_shapes[r, :, :3] @ Q for r in range(model.n_modes)]
+    path = write_vtm(blocks, path, volume=False)
+    # the structural nodes as a point cloud beside the surfaces, in the same frame
+    cloud = meshio.Mesh(nodes, [("vertex", np.arange(len(nodes))[:, None])],
+                        point_data={f"mode{r + 1}": v for r, v in enumerate(shapes)})
     folder = path.with_suffix("")
     _write_mesh(cloud, folder / "structure_nodes.vtu")
     root = ET.parse(path).getroot()
