@@ -62,14 +62,22 @@ def _results(f, lines: list[str]) -> None:
     status = _s(f.attrs.get("status", "?"))
     lines.append(f"status    {status}" + (f": {_s(f.attrs['error'])}" if "error" in f.attrs else ""))
     if stats:
-        lines.append(f"grid      {' x '.join(str(n) for n in stats.get('grid_shape', []))} nodes "
-                     f"({stats.get('nodes', '?')}), wall time {stats.get('wall_time_s', math.nan):.1f} s")
+        blocks = stats.get("blocks") or {}
+        if isinstance(blocks, dict) and len(blocks) > 1:      # several blocks: each one's grid
+            shape = ", ".join(f"{b} {' x '.join(str(n) for n in v.get('grid_shape', []))}" for b, v in blocks.items())
+        else:
+            shape = " x ".join(str(n) for n in stats.get("grid_shape", []))
+        lines.append(f"grid      {shape} nodes ({stats.get('nodes', '?')}), wall time "
+                     f"{stats.get('wall_time_s', math.nan):.1f} s")
     st = f.get("steady")
     if st is not None:
         rms = st["rms"] if "rms" in st else None        # first and last only (a damaged file may claim any size)
         drop = f", rms {float(rms[0]):.3e} -> {float(rms[-1]):.3e}" if rms is not None and rms.size else ""
         lines.append(f"steady    {int(st.attrs.get('iterations', 0))} iterations, converged "
                      f"{bool(st.attrs.get('converged', False))}{drop}")
+        if "blocks" in st.attrs and "residual_drop_per_block" in st.attrs:
+            lines.append("          residual drop per block: " + ", ".join(
+                f"{_s(b)} {float(d):.1e}" for b, d in zip(st.attrs["blocks"], st.attrs["residual_drop_per_block"])))
         if "CL" in st.attrs:
             lines.append(f"loads     CL {float(st.attrs['CL']):+.5f}, CM {float(st.attrs['CM']):+.5f} (steady)")
     sg = f.get("surfaces")
@@ -98,8 +106,13 @@ def _point_line(g) -> str:
     n = sum(1 for k in g if k.startswith("sample_"))
     head = f"M {float(a.get('mach', math.nan)):.3f}  {_s(a.get('status', '?')):6s}"
     if _s(a.get("status", "")) == "ok":
-        return (head + f"  V_f {float(a['flutter_speed_m_s']):8.2f} m/s  f_f {float(a['flutter_frequency_hz']):6.2f} Hz  "
-                f"FSI {float(a['fsi']):.4f}  freq. ratio {float(a['freq_ratio']):.4f}  ({n} responses)")
+        out = head + f"  V_f {float(a['flutter_speed_m_s']):8.2f} m/s  f_f {float(a['flutter_frequency_hz']):6.2f} Hz"
+        keas = float(a.get("keas", math.nan))
+        if math.isfinite(keas):
+            out += f"  {keas:.1f} KEAS"
+        if math.isfinite(float(a.get("fsi", math.nan))):        # only where the case gives b_s and omega_alpha
+            out += f"  FSI {float(a['fsi']):.4f}  freq. ratio {float(a['freq_ratio']):.4f}"
+        return out + f"  ({n} responses)"
     return head + f"  ({n} responses) {_s(a.get('message', ''))}"
 
 

@@ -59,3 +59,62 @@ def test_info_of_other_files_is_a_clear_error(tmp_path, capsys):
         assert main(["info", str(tmp_path / name)]) == 2
         err = capsys.readouterr().err
         assert words in err and "Traceback" not in err, err
+
+
+TWO_BLOCKS = """
+name: tail
+flow: {mach: 0.8}
+blocks:
+  - name: horizontal
+    surfaces:
+      - {name: ht_left, planform: {aspect_ratio: 2.42, taper_ratio: 0.2, sweep_le_deg: 45.0}, section: biconvex 5%,
+         n_span: 3, root: [0.0, -0.2], side: left}
+      - {name: hfus, planform: {root_chord: 1.0, tip_chord: 1.0, semispan: 0.4}, root: [0.0, -0.2], n_span: 2}
+      - {name: ht_right, planform: {aspect_ratio: 2.42, taper_ratio: 0.2, sweep_le_deg: 45.0}, section: biconvex 5%,
+         n_span: 3, root: [0.0, 0.2]}
+    grid: {n_chord: 8, x_upstream: 6.0, x_downstream: 7.0, z_far: 3.0, dz0: 0.04, y_outboard: 2.0,
+           stretch_x: 1.3, stretch_y: 1.3, stretch_z: 1.3}
+    faces: {ymin: farfield}
+  - name: vertical
+    orientation: vertical
+    origin: [0.0, 0.0, 0.15]
+    surfaces:
+      - {name: vfus, planform: {root_chord: 1.2, tip_chord: 1.2, semispan: 0.2}, root: [-0.33, 0.0], n_span: 2}
+      - {name: fin, planform: {aspect_ratio: 2.63, taper_ratio: 0.3, sweep_le_deg: 43.0, root_chord: 1.2},
+         section: biconvex 5%, root: [-0.33, 0.2], n_span: 3}
+    grid: {n_chord: 8, x_upstream: 4.0, x_downstream: 5.0, z_far: 2.5, dz0: 0.04, y_outboard: 1.0,
+           stretch_x: 1.3, stretch_y: 1.3, stretch_z: 1.3}
+interfaces:
+  - {faces: [horizontal.zmax, vertical.ymin]}
+run: {steady: {max_iter: 20}}
+output: {plots: false}
+"""
+
+
+def test_info_of_a_multiblock_results_file(tmp_path, capsys):
+    """Every block's grid and residual drop, as results.h5 holds them (run_stats, steady attrs)."""
+    (tmp_path / "c.yaml").write_text(textwrap.dedent(TWO_BLOCKS))
+    assert main(["run", str(tmp_path / "c.yaml"), "-o", str(tmp_path / "out"), "-q"]) == 0
+    capsys.readouterr()
+    assert main(["info", str(tmp_path / "out" / "results.h5")]) == 0
+    out = capsys.readouterr().out
+    with h5py.File(tmp_path / "out" / "results.h5") as f:
+        shapes = {b: f[f"blocks/{b}/solution/phi"].shape for b in ("horizontal", "vertical")}
+        drop = f["steady"].attrs["residual_drop_per_block"]
+    assert "grid      " + ", ".join(f"{b} {' x '.join(map(str, s))}" for b, s in shapes.items()) in out, out
+    assert f"residual drop per block: horizontal {drop[0]:.1e}, vertical {drop[1]:.1e}" in out
+    assert "surface   fin (block vertical)" in out
+
+
+def test_info_flutter_point_without_index_gives_keas(tmp_path, capsys):
+    """A point of a case without b_s and omega_alpha (NaN index and ratio): its KEAS, no 'FSI nan'."""
+    import math
+
+    pt = FlutterPointSpec(mach=0.9, density=1.225, velocity_guess=200.0)
+    p = FlutterPoint.failed(pt, "")
+    p.status, p.flutter_speed_m_s, p.flutter_frequency_hz, p.keas = "ok", 177.5, 14.78, 345.1
+    p.fsi = p.freq_ratio = math.nan
+    write_flutter_h5([p], tmp_path / "flutter.h5")
+    assert main(["info", str(tmp_path / "flutter.h5")]) == 0
+    out = capsys.readouterr().out
+    assert "M 0.900  ok      V_f   177.50 m/s  f_f  14.78 Hz  345.1 KEAS  (0 responses)" in out and "nan" not in out
