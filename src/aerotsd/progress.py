@@ -103,7 +103,11 @@ class Progress:
         return Bar(TextColumn("{task.description}", markup=False), BarColumn(), MofNCompleteColumn(),
                    TextColumn("{task.fields[unit]}", markup=False), TimeElapsedColumn(),
                    TextColumn("{task.fields[note]}", markup=False), console=Console(file=self.stream),
-                   transient=False, refresh_per_second=4)
+                   transient=False, refresh_per_second=4,
+                   # printed lines (a run's log) go above the bars only when they are for the terminal
+                   # too: a log redirected to a file stays in the file
+                   redirect_stdout=bool(getattr(sys.stdout, "isatty", lambda: False)()),
+                   redirect_stderr=self.stream is sys.stderr)
 
     @contextmanager
     def stage(self, name: str, total: int | None = None, unit: str = "steps", count=None, note=None):

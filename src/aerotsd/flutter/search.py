@@ -750,7 +750,8 @@ def find_flutter(problem: FlutterProblem, v_guess: float, *, growth: float = 1.1
         smp = replay(v) if replay is not None else None
         if smp is None:
             f_est = next((p.frequency_hz for p in reversed(samples) if math.isfinite(p.frequency_hz)), None)
-            smp = response_damping(problem, v, log=log, density=rho, f_estimate=f_est, progress=progress)
+            shown = {} if progress is None else dict(progress=progress)     # (stand-ins without it in tests)
+            smp = response_damping(problem, v, log=log, density=rho, f_estimate=f_est, **shown)
         elif log:
             log(f"  M {M:.3f}  V {v:7.2f} m/s: damping {smp.damping_ratio:+.4f} (saved response)")
         smp.search_value, smp.density = float(x), float(rho)
