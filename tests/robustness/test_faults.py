@@ -1,6 +1,6 @@
 """Runs that survive faults (issue 14): a flutter sweep killed with SIGKILL in the middle of a
 response and resumed, a Dask worker killed during a sweep, an output folder that cannot be
-written, a full disk, and numerical divergence of steady, forced and aeroelastic runs.
+written, a full disk, and numerical divergence of forced, aeroelastic and two-block steady runs (one block: tests/unit/test_case_errors.py).
 
 The flutter case is the tiny coarse one of the CLI tests (10 x 5 wing cells, 8 steps per period):
 not accurate, but deterministic, which is what these tests need (seconds per Mach point).
@@ -87,9 +87,6 @@ def _cli(args):
                           timeout=900)
 
 
-@pytest.mark.xfail(strict=False, reason="after merging the general flutter search (record length from the flutter-"
-                   "frequency estimate) the resumed flutter speed differs from the uninterrupted one by 6e-12 "
-                   "relative; not yet traced")
 def test_sigkill_mid_response_then_resume_is_bit_identical(tmp_path, capsys, uninterrupted):
     """The sweep process is killed (SIGKILL: no clean-up, no Python handler) while it computes
     its third response; ``--resume`` replays the two saved responses, computes only the rest, and
@@ -232,34 +229,52 @@ def test_disk_fills_while_writing_results(tmp_path, capsys, monkeypatch):
     assert rc == 4 and "disk full" in err and "No space left" in err and "Traceback" not in err, err
 
 
-@pytest.mark.xfail(strict=False, reason="the resumed flutter speed differs from the uninterrupted one by 6e-12 "
-                   "relative since the general flutter search was merged; not yet traced")
-def test_disk_fills_during_sweep_keeps_checkpoints_and_resumes(tmp_path, capsys, monkeypatch, uninterrupted):
+# the sweep of test_disk_fills_during_sweep_keeps_checkpoints_and_resumes, in a process of its own
+# (argv: the flutter command line): the third checkpoint write finds the disk full
+FILLING = """
+import errno, os, sys
+from pathlib import Path
+
+import aerotsd.flutter.boundary as B
+from aerotsd.cli import main
+from aerotsd.flutter.store import save_checkpoint
+
+calls = []
+
+
+def filling(path, stamp, samples, point=None):
+    calls.append(len(samples))
+    if len(calls) > 2:
+        Path(str(path) + ".part").write_bytes(b"\\0" * 10)        # a partial write, as a full disk leaves
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC), str(path) + ".part")
+    return save_checkpoint(path, stamp, samples, point)
+
+
+B.save_checkpoint = filling
+sys.exit(main(sys.argv[1:]))
+"""
+
+
+def test_disk_fills_during_sweep_keeps_checkpoints_and_resumes(tmp_path, uninterrupted):
     """The disk fills at the third checkpoint write of a sweep: exit 4 naming the checkpoints, the
     two responses saved before are intact, and after space is freed --resume finishes the sweep
-    with the uninterrupted answer to the last bit."""
-    import aerotsd.flutter.boundary as B
-    from aerotsd.flutter.store import save_checkpoint
-
+    with the uninterrupted answer to the last bit. Both sweeps run as processes with the thread
+    settings of the uninterrupted one (ENV): in the test process, at `make test`'s default
+    thread counts, the resumed flutter speed differed from it by 6e-12 relative (most likely
+    BLAS threads: the same run at one numba thread still differed, with OMP_NUM_THREADS and
+    OPENBLAS_NUM_THREADS at 1 as well it did not)."""
     case = _case(tmp_path)
     full = uninterrupted[2]
-    calls = []
-
-    def filling(path, stamp, samples, point=None):
-        calls.append(len(samples))
-        if len(calls) > 2:
-            Path(str(path) + ".part").write_bytes(b"\0" * 10)        # a partial write, as a full disk leaves
-            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC), str(path) + ".part")
-        return save_checkpoint(path, stamp, samples, point)
-
-    monkeypatch.setattr(B, "save_checkpoint", filling)
-    rc = main(["flutter", str(case), "-o", str(tmp_path / "out"), "-q"])
-    err = capsys.readouterr().err
-    assert rc == 4 and "disk full" in err and "--resume" in err and "checkpoints" in err and "Traceback" not in err
-    assert _n_saved(checkpoint_path(tmp_path / "out", 0.96)) == (2, False)
-    monkeypatch.setattr(B, "save_checkpoint", save_checkpoint)      # space freed
-    assert main(["flutter", str(case), "-o", str(tmp_path / "out"), "-q", "--resume"]) in (0, 3)
-    _same_points(read_flutter_h5(tmp_path / "out" / "flutter.h5"), full)
+    out = tmp_path / "out"
+    r = subprocess.run([sys.executable, "-c", FILLING, "flutter", str(case), "-o", str(out), "-q"], env=ENV,
+                       capture_output=True, text=True, timeout=900)
+    err = r.stderr
+    assert r.returncode == 4 and "disk full" in err and "--resume" in err and "checkpoints" in err, err
+    assert "Traceback" not in err, err
+    assert _n_saved(checkpoint_path(out, 0.96)) == (2, False)
+    r = _cli(["flutter", str(case), "-o", str(out), "-q", "--resume"])          # space freed
+    assert r.returncode in (0, 3), r.stderr
+    _same_points(read_flutter_h5(out / "flutter.h5"), full)
 
 
 # ---- numerical faults ---------------------------------------------------------------------------
@@ -322,3 +337,63 @@ def test_aeroelastic_divergence_reports_where_and_keeps_history():
     assert block == "wing" and len(h.q) >= 1 and len(h.q) == step - 1
     assert all(0 <= i < m for i, m in zip(idx, prob.grid.shape))
     assert np.all(np.isfinite(np.array(h.q)))
+
+
+# the two-block tail of tests/unit/test_multiblock_case.py (coarse: 17,744 nodes, about 2 s a run)
+TAIL = """
+name: tail
+flow: {mach: 0.95}
+blocks:
+  - name: horizontal
+    surfaces:
+      - {name: ht_left, planform: {aspect_ratio: 2.42, taper_ratio: 0.2, sweep_le_deg: 45.0}, section: biconvex 5%,
+         n_span: 3, root: [0.0, -0.2], side: left, pivot: 0.5}
+      - {name: hfus, planform: {root_chord: 1.0, tip_chord: 1.0, semispan: 0.4}, root: [0.0, -0.2], n_span: 2}
+      - {name: ht_right, planform: {aspect_ratio: 2.42, taper_ratio: 0.2, sweep_le_deg: 45.0}, section: biconvex 5%,
+         n_span: 3, root: [0.0, 0.2], pivot: 0.5}
+    grid: {n_chord: 8, x_upstream: 6.0, x_downstream: 7.0, z_far: 3.0, dz0: 0.04, y_outboard: 2.0,
+           stretch_x: 1.3, stretch_y: 1.3, stretch_z: 1.3}
+    faces: {ymin: farfield}
+  - name: vertical
+    orientation: vertical
+    origin: [0.0, 0.0, 0.15]
+    surfaces:
+      - {name: vfus, planform: {root_chord: 1.2, tip_chord: 1.2, semispan: 0.2}, root: [-0.33, 0.0], n_span: 2}
+      - {name: fin, planform: {aspect_ratio: 2.63, taper_ratio: 0.3, sweep_le_deg: 43.0, root_chord: 1.2},
+         section: biconvex 5%, root: [-0.33, 0.2], n_span: 3}
+    grid: {n_chord: 8, x_upstream: 4.0, x_downstream: 5.0, z_far: 2.5, dz0: 0.04, y_outboard: 1.0,
+           stretch_x: 1.3, stretch_y: 1.3, stretch_z: 1.3}
+interfaces:
+  - {faces: [horizontal.zmax, vertical.ymin]}
+run:
+  kind: steady
+  steady: {max_iter: 400, s_max: 1.0e5, restarts: 0}
+output: {plots: false}
+"""
+
+
+def test_multiblock_steady_divergence_reports_block_and_keeps_every_block(tmp_path, capsys):
+    """The two-block tail at M = 0.95 with a largest pseudo step of 1e5 (the default with
+    interfaces is 10) and no restarts diverges (residual 1e6 times its first): exit 3, the message
+    names the block, the iteration and a grid index inside that block's grid, and results.h5 keeps
+    every block's grid and potential and the residual history of every iteration up to the
+    failure (status diverged)."""
+    from aerotsd.io.results import read_results
+
+    p = tmp_path / "tail.yaml"
+    p.write_text(textwrap.dedent(TAIL))
+    rc = main(["run", str(p), "-o", str(tmp_path / "out"), "-q"])
+    err = capsys.readouterr().err
+    assert rc == 3 and "Traceback" not in err, err
+    block, step, idx = _where(err)
+    it = int(re.search(r"internal iteration (\d+)", err).group(1))
+    assert block in ("horizontal", "vertical") and step == 0 and it >= 1       # pseudo time: no time step
+    r = read_results(tmp_path / "out" / "results.h5")
+    assert r["attrs"]["status"] == "diverged" and f"block '{block}'" in r["attrs"]["error"]
+    shape = r[f"blocks/{block}/solution/phi"].shape
+    assert all(0 <= i < m for i, m in zip(idx, shape)), (idx, shape)
+    for b in ("horizontal", "vertical"):
+        assert r[f"blocks/{b}/solution/phi"].shape == tuple(r[f"blocks/{b}/grid/{a}"].size for a in ("xi", "y", "z"))
+    rms = np.asarray(r["steady/rms"])
+    assert rms.size == it + 1 and np.all(np.isfinite(rms[:-1]))          # every iteration, the failing one last
+    assert rms[-1] > 1e6 * rms[0] and "lower steady.s_max" in err

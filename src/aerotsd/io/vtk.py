@@ -69,20 +69,21 @@ def surface_mesh(b: VTKBlock):
 
     g = b.grid
     ia, ib = g.i_le, g.i_te + 1            # WING node columns ia..ib-1, faces ia..ib
-    nj = g.j_tip
+    j0, nj = g.j0, g.j_tip                 # surface span nodes j0..j0+nj-1, faces j0..j0+nj
+    jf = slice(j0, j0 + nj + 1)
     xi_f = g.xi_f[ia:ib + 1]
     # corners on the span faces: x = a_f + xi + (b_f - 1) S(xi) (the mapping at the span faces)
     S = shear_S(xi_f, g.shear_length)
-    X = g.a_f[None, :nj + 1] + xi_f[:, None] + (g.b_f[None, :nj + 1] - 1.0) * S[:, None]   # [nI+1, nJ+1]
-    Y = np.broadcast_to(g.y_f[None, :nj + 1], X.shape)
+    X = g.a_f[None, jf] + xi_f[:, None] + (g.b_f[None, jf] - 1.0) * S[:, None]   # [nI+1, nJ+1]
+    Y = np.broadcast_to(g.y_f[None, jf], X.shape)
     pts = b.to_global(np.stack([X.ravel(), Y.ravel(), np.zeros(X.size)], axis=1))
     nI = ib - ia
     ii, jj = np.meshgrid(np.arange(nI), np.arange(nj), indexing="ij")
     p0 = (ii * (nj + 1) + jj).ravel()
     quads = np.stack([p0, p0 + nj + 1, p0 + nj + 2, p0 + 1], axis=1)   # counter-clockwise seen from +z_b
-    on = g.surf[ia:ib, :nj] == WING
+    on = g.surf[ia:ib, j0:j0 + nj] == WING
     keep = on.ravel()
-    cell_data = {k: [np.asarray(v, float)[ia:ib, :nj].ravel()[keep]] for k, v in b.surface.items()}
+    cell_data = {k: [np.asarray(v, float)[ia:ib, j0:j0 + nj].ravel()[keep]] for k, v in b.surface.items()}
     return meshio.Mesh(pts, [("quad", quads[keep])], cell_data=cell_data)
 
 
@@ -189,18 +190,32 @@ def read_vtm(path) -> dict[str, dict]:
     return out
 
 
-# ---- today's single-block run ------------------------------------------------------------------
+# ---- a run: every block ---------------------------------------------------------------------------
 
-def _surface_arrays(res, b: int = 0) -> dict:
-    """Steady Cp of block ``b`` and, for a one-block sinusoidal run, the first-harmonic Cp."""
-    arr = {}
-    L = res.block_loads[b] if getattr(res, "block_loads", None) else res.steady_loads
-    if L is not None:
-        arr.update(cp_upper=L.cp_up, cp_lower=L.cp_lo, delta_cp=L.cp_lo - L.cp_up)
+def _harmonic_keys(res, b: int) -> tuple[str, str] | None:
+    """Keys of block ``b``'s first-harmonic Cp (upper, lower) in the forced harmonics, if any:
+    ``cp_up`` of a one-block run, ``<block>/cp_up`` of a configuration."""
     h = res.forced.harmonics if res.forced is not None else {}
     name = res.blocks[b].name if hasattr(res, "blocks") else None
-    keys = ("cp_up", "cp_lo") if "cp_up" in h else (f"{name}/cp_up", f"{name}/cp_lo")
-    if keys[0] in h and keys[1] in h:
+    for keys in (("cp_up", "cp_lo"), (f"{name}/cp_up", f"{name}/cp_lo")):
+        if keys[0] in h and keys[1] in h:
+            return keys
+    return None
+
+
+def _steady_block_loads(res, b: int):
+    return res.block_loads[b] if getattr(res, "block_loads", None) else res.steady_loads
+
+
+def _surface_arrays(res, b: int = 0) -> dict:
+    """Steady Cp of block ``b`` and, for a sinusoidal run, its first-harmonic Cp."""
+    arr = {}
+    L = _steady_block_loads(res, b)
+    if L is not None:
+        arr.update(cp_upper=L.cp_up, cp_lower=L.cp_lo, delta_cp=L.cp_lo - L.cp_up)
+    keys = _harmonic_keys(res, b)
+    if keys is not None:
+        h = res.forced.harmonics
         for side, k in zip(("upper", "lower"), keys):
             arr[f"cp_{side}_h1_re"], arr[f"cp_{side}_h1_im"] = np.real(h[k]), np.imag(h[k])
         d = h[keys[1]] - h[keys[0]]
@@ -219,25 +234,30 @@ def blocks_of_run(res) -> list[VTKBlock]:
 
 def write_run_vtk(res, outdir, *, frames_per_cycle: int = 16) -> list[Path]:
     """``outdir/solution.vtm`` (surface and volume of every block) and, for a sinusoidal forced
-    run, ``outdir/cp_cycle.pvd``: one cycle of the surface Cp rebuilt from its first harmonic,
-    Cp(t) = Cp_steady + Re(Cp_1 q_1 e^{i omega t}) (q_1 the motion's first harmonic)."""
+    run, ``outdir/cp_cycle.pvd``: one cycle of every block's surface Cp rebuilt from its first
+    harmonic, Cp(t) = Cp_steady + Re(Cp_1 q_1 e^{i omega t}) (q_1 the motion's first harmonic)."""
     outdir = Path(outdir)
     blocks = blocks_of_run(res)
     paths = [write_vtm(blocks, outdir / "solution.vtm")]
-    h = res.forced.harmonics if res.forced is not None else {}
     m = res.case.run.motion
-    if "cp_up" in h and res.steady_loads is not None and m is not None and m.law == "sinusoidal":
+    keys = [_harmonic_keys(res, b) for b in range(len(blocks))]
+    loads = [_steady_block_loads(res, b) for b in range(len(blocks))]
+    if (m is not None and m.law == "sinusoidal" and all(k is not None for k in keys)
+            and all(L is not None for L in loads)):
+        h = res.forced.harmonics
         omega = 2.0 * m.reduced_frequency
         q1 = complex(h.get("q1", 1.0))
-        L = res.steady_loads
         frames = []
         for n in range(frames_per_cycle):
             t = 2.0 * np.pi / omega * n / frames_per_cycle
             e = q1 * np.exp(1j * omega * t)
-            up = L.cp_up + np.real(h["cp_up"] * e)
-            lo = L.cp_lo + np.real(h["cp_lo"] * e)
-            frames.append((t, [VTKBlock(name=b.name, grid=b.grid, orientation=b.orientation, origin=b.origin,
-                                        surface=dict(cp_upper=up, cp_lower=lo, delta_cp=lo - up)) for b in blocks]))
+            fr = []
+            for b, (ku, kl), L in zip(blocks, keys, loads):
+                up = L.cp_up + np.real(h[ku] * e)
+                lo = L.cp_lo + np.real(h[kl] * e)
+                fr.append(VTKBlock(name=b.name, grid=b.grid, orientation=b.orientation, origin=b.origin,
+                                   surface=dict(cp_upper=up, cp_lower=lo, delta_cp=lo - up)))
+            frames.append((t, fr))
         paths.append(write_pvd(frames, outdir / "cp_cycle.pvd"))
     return paths
 
@@ -245,31 +265,53 @@ def write_run_vtk(res, outdir, *, frames_per_cycle: int = 16) -> list[Path]:
 # ---- flutter: splined mode shapes ----------------------------------------------------------------
 
 def write_modes_vtk(case, base_dir, path) -> Path:
-    """``modes.vtm`` of a flutter case: the lifting surface with each mode splined onto it (cell
-    data ``mode1_h`` ... : deflection in root chords per unit generalised coordinate, as the flow
-    sees it) and the structural nodes (block ``structure``, point data ``mode1`` ... : T1 T2 T3 in
-    metres per unit coordinate, coordinates in root chords of the flow grid)."""
+    """``modes.vtm`` of a one-model flutter case: every block's lifting surfaces with each mode
+    splined onto them (cell data ``mode1_h`` ... : deflection along the block's z_b in root chords
+    per unit generalised coordinate, as the flow sees it) and the structural nodes (block
+    ``structure``, point data ``mode1`` ... : T1 T2 T3 in metres per unit coordinate, coordinates
+    in root chords), all in the global frame. One wing (``geometry``): splined as one surface;
+    a configuration (``case`` with ``structure.parts``): by parts onto every block, as the
+    flutter search does (:class:`aerotsd.flutter.search.FlutterProblem`)."""
     import meshio
 
-    from ..aeroelastic.coupling import spline_modes
     from ..flutter.boundary import load_structure
     from ..multiblock.block import rotation
     from ..run import prepare
 
+    if getattr(case, "models", None) is not None:
+        raise ValueError("write_modes_vtk: one model at a time (FlutterCase.model_cases)")
+    s = case.structure
     steady = case.steady_case(case.resolved_points()[0].mach)
-    run = prepare(steady, base_dir)
-    surface, grid, c_r = run.surface, run.grid, run.c_ref
-    model = load_structure(case.structure, base_dir).to_si()
-    x0 = case.structure.x0 if case.structure.x0 is not None else float(surface.planform.x_le[0])
-    sm = spline_modes(model, grid, c_r, x0)
-    Q = rotation(case.block.orientation)
-    blk = VTKBlock(name="wing", grid=grid, orientation=Q,
-                   surface={f"mode{r + 1}_h": s.h for r, s in enumerate(sm.shapes)})
-    path = write_vtm([blk], path, volume=False)
-    # the structural nodes as a point cloud beside the surface, in the same frame
-    xyz = np.column_stack([(model.node_xyz[:, 0] - x0) / c_r, model.node_xyz[:, 1] / c_r, model.node_xyz[:, 2] / c_r])
-    cloud = meshio.Mesh(blk.to_global(xyz), [("vertex", np.arange(len(xyz))[:, None])],
-                        point_data={f"mode{r + 1}": model.mode_shapes[r, :, :3] @ Q for r in range(model.n_modes)})
+    aero_base = base_dir if case.case is None else (Path(base_dir or ".") / case.case).parent
+    run = prepare(steady, aero_base)
+    model = load_structure(s, base_dir).to_si()
+    if s.parts is not None:
+        from ..aeroelastic.parts import parts_from_structure, spline_modes_by_parts
+
+        parts = parts_from_structure(Path(base_dir or ".") / s.parts)
+        bm = spline_modes_by_parts(model, run.blocks, parts, c_ref=float(run.c_ref), length_scale=case.length_scale(),
+                                   exclude=tuple(s.exclude))
+        blocks = [VTKBlock(name=b.name, grid=b.grid, orientation=rotation(b.orientation), origin=b.origin,
+                           surface={f"mode{r + 1}_h": sh.h for r, sh in enumerate(sm.shapes)})
+                  for b, sm in zip(run.blocks, bm.blocks)]
+        nodes = model.node_xyz / (case.length_scale() * float(run.c_ref))        # global, root chords
+        shapes = [model.mode_shapes[r, :, :3] for r in range(model.n_modes)]
+    else:
+        from ..aeroelastic.coupling import spline_modes
+
+        surface, grid, c_r = run.surface, run.grid, run.c_ref
+        x0 = s.x0 if s.x0 is not None else float(surface.planform.x_le[0])
+        sm = spline_modes(model, grid, c_r, x0)
+        Q = rotation(run.blocks[0].orientation)
+        blocks = [VTKBlock(name="wing", grid=grid, orientation=Q,
+                           surface={f"mode{r + 1}_h": sh.h for r, sh in enumerate(sm.shapes)})]
+        xyz = np.column_stack([(model.node_xyz[:, 0] - x0) / c_r, model.node_xyz[:, 1] / c_r, model.node_xyz[:, 2] / c_r])
+        nodes = blocks[0].to_global(xyz)
+        shapes = [model.mode_shapes[r, :, :3] @ Q for r in range(model.n_modes)]
+    path = write_vtm(blocks, path, volume=False)
+    # the structural nodes as a point cloud beside the surfaces, in the same frame
+    cloud = meshio.Mesh(nodes, [("vertex", np.arange(len(nodes))[:, None])],
+                        point_data={f"mode{r + 1}": v for r, v in enumerate(shapes)})
     folder = path.with_suffix("")
     _write_mesh(cloud, folder / "structure_nodes.vtu")
     root = ET.parse(path).getroot()
