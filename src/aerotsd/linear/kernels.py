@@ -41,22 +41,26 @@ def _trailing(px, py, ax, ay, sign):
 
 
 @nb.njit(cache=True, inline="always")
-def _i1_series(u1, k1, la, lc):
+def _i1_series(u1, k1, la, lc, eph):
     """I1(u1, k1) by the exponential fit: for u1 >= 0 e^{-i k1 u1} [F(u1) - i k1 sum a_n e^{-n c u1} /
     (n c + i k1)], F = 1 - u1 / sqrt(1 + u1^2); for u1 < 0 2 Re I1(0) - Re I1(-u1) + i Im I1(-u1)
-    (both sums in one loop, sharing 1 / (n c + i k1))."""
+    (both sums in one loop, sharing 1 / (n c + i k1)); eph = e^{-i k1 u1}, computed by the caller."""
     ua = abs(u1)
     e = math.exp(-lc * ua)
     en = 1.0
     s = 0.0j
     s0 = 0.0j
+    k1s = k1 * k1
     for n in range(la.size):
         en *= e
-        t = la[n] / complex((n + 1) * lc, k1)
+        nc = (n + 1) * lc
+        g = la[n] / (nc * nc + k1s)            # a_n / (n c + i k1) = g (n c - i k1)
+        t = complex(g * nc, -g * k1)
         s += t * en
         s0 += t
     f = 1.0 - ua / math.sqrt(1.0 + ua * ua)
-    a = complex(math.cos(k1 * ua), -math.sin(k1 * ua)) * (f - 1j * k1 * s)
+    ez = eph if u1 >= 0.0 else eph.conjugate()     # e^{-i k1 |u1|} from the caller's e^{-i k1 u1}
+    a = ez * (f - 1j * k1 * s)
     if u1 >= 0.0:
         return a
     return complex(2.0 * (1.0 - 1j * k1 * s0).real - a.real, a.imag)
@@ -75,8 +79,10 @@ def _increment(x0, y0, mach, om, gl_x, gl_w, la, lc):
     R = math.sqrt(x0 * x0 + b2 * r1 * r1)
     u1 = (mach * R - x0) / (b2 * r1)
     k1 = om * r1
+    ph = -k1 * u1
+    eph = complex(math.cos(ph), math.sin(ph))
     if gl_x.size == 0:
-        i1 = _i1_series(u1, k1, la, lc)
+        i1 = _i1_series(u1, k1, la, lc, eph)
     else:
         th1 = math.atan(u1)
         half = 0.5 * (0.5 * math.pi - th1)
@@ -87,8 +93,7 @@ def _increment(x0, y0, mach, om, gl_x, gl_w, la, lc):
             ph = -k1 * math.tan(th)
             s += gl_w[q] * math.cos(th) * complex(math.cos(ph), math.sin(ph))
         i1 = half * s
-    ph = -k1 * u1
-    k = -i1 - (mach * r1 / R) * complex(math.cos(ph), math.sin(ph)) / math.sqrt(1.0 + u1 * u1)
+    k = -i1 - (mach * r1 / R) * eph / math.sqrt(1.0 + u1 * u1)
     k0 = -(1.0 + x0 / R)
     return k * complex(math.cos(om * x0), -math.sin(om * x0)) - k0
 
