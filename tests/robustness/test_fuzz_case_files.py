@@ -222,9 +222,11 @@ def _fuzz(n: int):
 
 
 def test_fuzzed_case_files_give_clear_errors():
-    """>= 1,000 damaged files; each a clear ValueError naming the field, or a valid case."""
+    """>= 1,000 damaged files; each a clear ValueError naming the field, or a valid case that sets up
+    without dividing by zero."""
     total = _fuzz(1200)
     assert not FAILURES, FAILURES[:3]
+    assert not NONFINITE, NONFINITE[:3]     # nothing accepted that then divides by zero
     assert total >= 1000
     kinds = {k for k, _ in COUNTS}
     assert kinds >= {"wrong_type", "out_of_range", "missing_key", "unknown_key", "broken_yaml", "binary_garbage"}

@@ -26,6 +26,7 @@ def _cl1(scale):
     return res.forced.harmonics["CL"]
 
 
+@pytest.mark.slow   # 30 s
 def test_doubling_far_field_changes_first_harmonic_lift_below_2_percent():
     near, far = _cl1(1.0), _cl1(2.0)
     assert abs(near) > 1.0                       # a real unsteady lift (per radian)

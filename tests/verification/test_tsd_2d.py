@@ -138,6 +138,7 @@ def test_supersonic_flat_plate_matches_ackeret(mach):
     assert 0.7 < order < 1.5, order
 
 
+@pytest.mark.slow   # 64 s; the Ackeret cases stay in the default run
 def test_supersonic_pitching_plate_lift_converges_in_grid():
     """Quasi-2-D flat plate pitching about mid-chord at M = 1.2, k = 0.1 (semichord), 0.5 deg,
     64 steps per cycle, 4 cycles, far field 10 chords, n_chord 20/40/80: the time-accurate

@@ -33,16 +33,29 @@ class Flow(_Model):
     coefficients: Literal["nasa_ames", "classical"] | Coefficients = "nasa_ames"
 
 
+#: smallest tip chord and semispan as a fraction of the root chord (smaller ones make coincident grid
+#: faces: a fuzzed tip_chord of 1e-300 was accepted and divided by zero in the grid set-up)
+MIN_PLANFORM_RATIO = 1e-3
+
+
 class Trapezoid(_Model):
     root_chord: float = Field(gt=0.0)
-    tip_chord: float = Field(gt=0.0)
-    semispan: float = Field(gt=0.0)
+    tip_chord: float = Field(gt=0.0, description="at least 1e-3 root chords (crop a pointed tip)")
+    semispan: float = Field(gt=0.0, description="at least 1e-3 root chords")
     sweep_le_deg: float = Field(0.0, gt=-80.0, lt=80.0)
+
+    @field_validator("tip_chord", "semispan")
+    @classmethod
+    def _not_vanishing(cls, v, info):
+        c = info.data.get("root_chord")
+        if c is not None and v < MIN_PLANFORM_RATIO * c:
+            raise ValueError(f"must be at least {MIN_PLANFORM_RATIO:g} of root_chord ({c:g}), got {v:g}")
+        return v
 
 
 class AspectRatio(_Model):
     aspect_ratio: float = Field(gt=0.0, description="full-span aspect ratio")
-    taper_ratio: float = Field(gt=0.0, le=1.0)
+    taper_ratio: float = Field(ge=MIN_PLANFORM_RATIO, le=1.0)
     sweep_le_deg: float = Field(0.0, gt=-80.0, lt=80.0)
     root_chord: float = Field(1.0, gt=0.0)
 
@@ -82,17 +95,17 @@ class Grid(_Model):
     n_chord: int = Field(40, ge=4, le=1000)
     cluster_le: float = Field(0.5, ge=0.0, le=1.0)
     cluster_te: float = Field(0.3, ge=0.0, le=1.0)
-    x_upstream: float = Field(10.0, gt=0.0)
-    x_downstream: float = Field(15.0, gt=0.0)
+    x_upstream: float = Field(10.0, ge=0.1, description="root chords (as every grid length)")
+    x_downstream: float = Field(15.0, ge=0.1)
     stretch_x: float = Field(1.15, ge=1.0, le=1.5)
     n_span: int = Field(16, ge=1, le=500)
     cluster_tip: float = Field(0.3, ge=0.0, le=1.0)
-    y_outboard: float = Field(1.5, gt=0.0)
+    y_outboard: float = Field(1.5, ge=0.1)
     stretch_y: float = Field(1.15, ge=1.0, le=1.5)
-    dz0: float = Field(0.02, gt=0.0)
-    z_far: float = Field(10.0, gt=0.0)
+    dz0: float = Field(0.02, ge=1e-4)
+    z_far: float = Field(10.0, ge=0.1)
     stretch_z: float = Field(1.15, ge=1.0, le=1.5)
-    tip_blend: float | None = Field(None, gt=0.0, description="length over which the sheared mapping blends to "
+    tip_blend: float | None = Field(None, ge=1e-3, description="length over which the sheared mapping blends to "
                                     "constants beyond each tip (root chords); default max(tip chord, 0.3 block span)")
 
 
