@@ -133,15 +133,18 @@ def test_sigkill_mid_response_then_resume_is_bit_identical(tmp_path, capsys, uni
 def test_dask_worker_killed_during_sweep(tmp_path, capsys):
     """Two Mach points as tasks on two worker processes; one worker is killed (SIGKILL) while it
     computes: the scheduler reruns its task on a new worker, every Mach point appears exactly once
-    in flutter_boundary.csv and flutter.h5, equal to the in-process run to the last bit."""
+    in flutter_boundary.csv and flutter.h5, equal to an uninterrupted run with the workers' thread
+    settings (a process with ENV) to the last bit."""
     distributed = pytest.importorskip("distributed")
     case = _case(tmp_path, "[0.96, 0.901]")
-    main(["flutter", str(case), "-o", str(tmp_path / "local"), "-q"])
+    r = _cli(["flutter", str(case), "-o", str(tmp_path / "local"), "-q"])   # the thread settings of the workers
+    assert r.returncode in (0, 3), r.stderr
     local = read_flutter_h5(tmp_path / "local" / "flutter.h5")
     out = tmp_path / "dask"
     killed = []
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
-                                  env={k: ENV[k] for k in ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS")}) as cl:
+                                  env={k: ENV[k] for k in ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS",
+                                                             "OPENBLAS_NUM_THREADS")}) as cl:
         with distributed.Client(cl) as client:
             pids = list(client.run(os.getpid).values())
 
