@@ -8,6 +8,7 @@ conditions plus mild stretching). Measured: 0.011 % in magnitude, 0.004 deg in p
 """
 
 import numpy as np
+import pytest
 
 from aerotsd.io.case import Case
 from aerotsd.run import execute, prepare
