@@ -82,8 +82,9 @@ def test_function_equals_operator_and_keeps_shape():
 
 def test_call_estimates_only_the_used_nodes_and_is_unchanged():
     """A call estimates derivatives only at the corners of the targets' cells (``used``); the
-    result is bit-identical to applying the evaluation matrix to the estimates at every node
-    (each node's estimates depend on the data alone, and the matrix has no entry elsewhere).
+    result equals the evaluation matrix applied to the estimates at every node (each node's
+    estimates depend on the data alone, and the matrix has no entry elsewhere) to round-off
+    (1e-14 of the data's range: the compiled call sums the 16 Hermite terms in another order).
     Targets in a corner of a 30 x 25 grid and beyond its side, so most nodes are unused."""
     xd, yd, zd = _grid(30, 25, seed=4)
     rng = np.random.default_rng(5)
@@ -93,4 +94,4 @@ def test_call_estimates_only_the_used_nodes_and_is_unchanged():
     assert 0 < op.used.size < 0.3 * zd.size
     zx, zy, zxy = op.derivatives(zd)
     full = op.evaluation @ np.concatenate((zd.ravel(), zx.ravel(), zy.ravel(), zxy.ravel()))
-    np.testing.assert_array_equal(op(zd), full)
+    assert np.abs(op(zd) - full).max() <= 1e-14 * np.ptp(zd)

@@ -135,10 +135,11 @@ def test_observed_order_under_refinement(grids):
     assert orders["akima526-index"] >= 1.2  # measured 1.56 (1.7 with the bilinear inverse)
 
 
-def test_760_exchange_estimates_only_used_nodes_bit_identically(grids):
+def test_760_exchange_estimates_only_used_nodes(grids):
     """The 760 transfer estimates derivatives only at the donor nodes the covered receivers'
     cells use (76 % of them on the tail); the ghost values equal those of the evaluation matrix
-    applied to the estimates at every node, bit for bit."""
+    applied to the estimates at every node, to round-off (1e-14 of the range; the compiled
+    transfer sums the Hermite terms in another order)."""
     t = _by_method(grids[1.0])["akima760"]
     zd = lifting_element(1.0)(face_plane(t.donor, t.donor_face))
     tr = t.transfer
@@ -147,7 +148,7 @@ def test_760_exchange_estimates_only_used_nodes_bit_identically(grids):
     z = zd[::-1] if tr.flip[0] else zd
     z = np.ascontiguousarray(z[:, ::-1] if tr.flip[1] else z)
     full = op.evaluation @ np.concatenate([z.ravel()] + [d.ravel() for d in op.derivatives(z)])
-    np.testing.assert_array_equal(tr(zd)[tr.mask], full)
+    assert np.abs(tr(zd)[tr.mask] - full).max() <= 1e-14 * np.ptp(zd)
 
 
 def test_fig9_panels_and_plot_on_the_analytic_field(grids, tmp_path):

@@ -26,7 +26,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
-from ._akima760_kernels import rg_pdrv
+from ._akima760_kernels import rg_interpolate, rg_pdrv
 from .validation import (
     InterpolationInputError,
     as_vector,
@@ -47,7 +47,8 @@ class GridAxis:
     Attributes: ``coords[n]`` (strictly increasing); ``ext[n0]`` with n0 = max(4, n) including
     the virtual lines; ``supplement[n0 - n, n]`` Lagrange weights of the virtual values;
     ``idx, off, g[n, 4, 3]`` stencil indices (into ``ext``; -1 when unusable), offsets and
-    derivative weights of the Lagrange cubic (akima.md 2.3(a)).
+    derivative weights of the Lagrange cubic (akima.md 2.3(a)); ``fit[n, 4, 7]`` the stencils'
+    line-fit geometry (``_akima760_kernels.FIT_FIELDS``).
     """
 
     def __init__(self, name: str, coords):
@@ -89,6 +90,13 @@ class GridAxis:
         self.off = np.ascontiguousarray(off)
         # primary estimate sum_k g_k (z_k - z_i): g_k = c_k / x_k
         self.g = np.ascontiguousarray(np.where(ok[:, :, None], cof / off, 0.0))
+        # the stencil's least-squares line through (0, o1, o2, o3): fixed geometry (FIT_FIELDS)
+        xm = 0.25 * (o1 + o2 + o3)
+        sxx = xm * xm + (o1 - xm) ** 2 + (o2 - xm) ** 2 + (o3 - xm) ** 2
+        s2 = o1 * o1 + o2 * o2 + o3 * o3
+        self.fit = np.ascontiguousarray(np.stack(
+            ((o1 - xm) / sxx, (o2 - xm) / sxx, (o3 - xm) / sxx, xm, o1 + o2 + o3, s2, 1.0 / s2),
+            axis=-1))
 
     @property
     def size(self) -> int:
@@ -136,6 +144,8 @@ class Akima760Operator:
         m = self.xt.size
         ndx, wvx, wdx = self.x_axis.hermite_weights(self.xt)
         ndy, wvy, wdy = self.y_axis.hermite_weights(self.yt)
+        self._hermite = tuple(np.ascontiguousarray(a) for a in (ndx.astype(np.int64), wvx, wdx,
+                                                                 ndy.astype(np.int64), wvy, wdy))
         nodes = (ndx[:, :, None] * ny + ndy[:, None, :]).reshape(m, 4)
         nn = nx * ny
         blocks = [
@@ -154,6 +164,9 @@ class Akima760Operator:
         # estimates only these; the others have no entry in ``evaluation``
         self.used = np.unique(self.evaluation.indices[self.evaluation.indices >= nn] % nn).astype(np.int64)
         self._all = np.arange(nn, dtype=np.int64)
+        # scratch of the compiled call: estimates (zero at unused nodes) and column-stencil sums
+        self._scratch = (np.zeros((nx, ny)), np.zeros((nx, ny)), np.zeros((nx, ny)),
+                         np.empty((max(4, nx), ny, 4, 4)))
 
     @property
     def grid_shape(self) -> tuple[int, int]:
@@ -194,14 +207,20 @@ class Akima760Operator:
         zy = np.zeros((nx, ny))
         zxy = np.zeros((nx, ny))
         ax, ay = self.x_axis, self.y_axis
-        rg_pdrv(ze, nx, ny, nodes, ax.idx, ax.off, ax.g, ay.idx, ay.off, ay.g, zx, zy, zxy)
+        rg_pdrv(ze, nx, ny, nodes, ax.idx, ax.off, ax.g, ax.fit, ay.idx, ay.off, ay.g, ay.fit, zx, zy, zxy,
+                self._scratch[3])
         return zx, zy, zxy
 
     def __call__(self, zd) -> np.ndarray:
+        """Values at the targets; the same as ``evaluation`` applied to the stacked (z, zx, zy,
+        zxy), in one compiled kernel."""
         z = self._check_zd(zd)
-        zx, zy, zxy = self._derivatives(z, self.used)
-        stacked = np.concatenate((z.ravel(), zx.ravel(), zy.ravel(), zxy.ravel()))
-        return (self.evaluation @ stacked).reshape(self.shape)
+        nx, ny = self.grid_shape
+        ax, ay = self.x_axis, self.y_axis
+        out = np.empty(self.xt.size)
+        rg_interpolate(self._extended(z), nx, ny, self.used, ax.idx, ax.off, ax.g, ax.fit,
+                       ay.idx, ay.off, ay.g, ay.fit, *self._hermite, out, *self._scratch)
+        return out.reshape(self.shape)
 
 
 def akima760(xd, yd, zd, xi, yi) -> np.ndarray:
