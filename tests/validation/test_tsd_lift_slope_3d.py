@@ -39,6 +39,7 @@ def test_flat_plate_lift_slope(planform, reference):
     assert cla == pytest.approx(reference, rel=0.04)
 
 
+@pytest.mark.slow      # 45 s; the default suite keeps the 2-D Ackeret checks of the supersonic zone
 def test_supersonic_delta_wing_matches_stewart():
     """Delta wing with subsonic leading edges at M = 1.2: exact linear theory (Stewart 1946,
     conical flow) CL_alpha = 2 pi tan(eps) / E(k), k^2 = 1 - (beta tan eps)^2, E the complete

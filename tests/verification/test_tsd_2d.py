@@ -407,7 +407,8 @@ def _pitch_case(grid, k, mach=M_PITCH):
     return solver, bc, motion
 
 
-@pytest.mark.parametrize("k", [0.1, 0.3])
+# k = 0.1 takes three times as long (a longer period at the same steps per cycle): slow suite
+@pytest.mark.parametrize("k", [pytest.param(0.1, marks=pytest.mark.slow), 0.3])
 def test_pitching_flat_plate_matches_theodorsen(k):
     """M = 0.1, pitch about c/4, 0.5 deg; acceptance 3 % in magnitude, 3 deg in phase.
 

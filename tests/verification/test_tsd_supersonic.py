@@ -33,6 +33,7 @@ def test_supersonic_thickness_flow_converges_symmetric(mach):
     assert abs(loads.CL) < 1e-12
 
 
+@pytest.mark.slow      # 30-45 s: two marches to a steady state at M = 1.141
 def test_time_step_is_halved_when_internal_iterations_stall():
     """A step of 4 c_r/U is far too large for the factorisation at M = 1.141 (internal
     iterations stall); the march halves it until they converge and still reaches the steady
