@@ -13,8 +13,13 @@ interface plane 0.16 root chords above the wing, joined to a second block above 
 Bounds (issue): CL within 0.5 %, Cp within 1 % of the peak suction, of the single block on the
 same lower grid; the first-harmonic lift of the pitching wing (M = 0.9, k = 0.2) within 1 % and
 1 deg. Measured: split M = 0.5 CL +0.011 %, Cp 0.19 %; M = 0.9 +0.19 %, 0.39 %; crossing M = 0.5
-+0.29 %, 0.34 %; crossing M = 0.9 +1.66 %, 1.95 % and both pitching comparisons (about 1.9 %)
-are not met (expected failures below, with what was tried). The split changes the discretisation only through the interpolated ghost
++0.29 %, 0.34 %; pitching (on one domain for both layouts, see ``PITCH_GRID``): split +0.05 % /
+-0.20 deg, crossing -0.66 % / +0.23 deg. Not met: the steady crossing at M = 0.9, +1.66 % and
+1.95 % (expected failure). Its vertical block is wider and longer than the horizontal one; with
+the extents matched it is +1.16 %, 1.32 %. Refining the vertical block (64 instead of 32 cells in
+x, 20 instead of 10 upward, half the lateral spacing) changes it by < 0.05 %; it falls with the
+interface height (0.39 / 0.65 / 1.27 root chords above the wing: +1.66 / +0.98 / +0.44 %), and
+the largest Cp difference is at the leading edge next to the root. The split changes the discretisation only through the interpolated ghost
 planes (cubic, O(h^3) in the donor spacing: about 0.1 % at these spacings) and the other grid
 above the plane; the interface plane is put on a face of the single block's grid so that the
 cells below it are the same. Coarse grids (16 x 8 wing cells) keep the default-suite runs short;
@@ -34,15 +39,26 @@ WING = dict(planform="agard445", section="naca65a004")
 
 
 TIP_BLEND = 0.66    # the default of the half-span grid (the tip chord), also given to the full-span one
+# 96 steps per cycle: converged in the step (the single block moves by 0.3 % from 96 to 192,
+# by 1.2 % from 48 to 96) and in the internal iterations (24 instead of 8: 0.05 %)
 PITCH = dict(kind="forced", steady=dict(max_iter=3000),
              motion=dict(kind="pitch", amplitude_deg=0.5, reduced_frequency=0.2, axis_x=0.5),
-             steps_per_cycle=48, cycles=3, max_inner=6)
+             steps_per_cycle=96, cycles=3, max_inner=8)
+# The unsteady comparisons need one domain for both layouts. Where two blocks' upstream faces
+# are sheared differently, a strip of each interface face lies outside the other block and is
+# far field inside the flow; at M = 0.9 the upstream-running waves (speed 1 - M) make the
+# harmonic sensitive to it: split +4.0 % / -1.3 deg with the upstream faces 5 chords ahead,
+# +0.05 % / -0.2 deg at 10 chords, where the single block moves by 0.01 %. The crossing's
+# vertical block is wider and longer than the horizontal one: its extents are matched too.
+PITCH_GRID = dict(x_upstream=10.0)
+PITCH_GRID_CROSSING = dict(x_upstream=10.0, y_outboard=2.6)
+PITCH_UPPER_CROSSING = dict(x_upstream=8.55, z_far=5.0)
 
 
-def _single(mach, run=None, coefficients="nasa_ames"):
+def _single(mach, run=None, coefficients="nasa_ames", grid=None):
     return Case.model_validate(dict(name="single", flow=dict(mach=mach, alpha_deg=1.0, coefficients=coefficients),
                                     geometry=WING,
-                                    grid=dict(GRID, tip_blend=TIP_BLEND),
+                                    grid=dict(GRID, tip_blend=TIP_BLEND, **(grid or {})),
                                     run=run or dict(steady=dict(max_iter=3000))))
 
 
@@ -53,29 +69,31 @@ def _interface_height(mach):
     return float(z[np.searchsorted(z, 0.3)]) * C_R
 
 
-def _split_case(mach, z_i, sweep_upper, run=None):
+def _split_case(mach, z_i, sweep_upper, run=None, grid=None):
+    g = dict(GRID, **(grid or {}))
     upper = dict(name="upper", orientation="horizontal", origin=[0.0, 0.0, z_i],
                  mapping=dict(name="upper_grid", planform=dict(root_chord=C_R, tip_chord=C_R,
                                                                semispan=0.762, sweep_le_deg=sweep_upper)),
-                 grid=dict(GRID, cluster_le=0.4), faces=dict(ymin="symmetry"))
-    lower = dict(name="lower", surfaces=[dict(name="wing", **WING, n_span=8)], grid=dict(GRID, tip_blend=TIP_BLEND))
+                 grid=dict(g, cluster_le=0.4), faces=dict(ymin="symmetry"))
+    lower = dict(name="lower", surfaces=[dict(name="wing", **WING, n_span=8)], grid=dict(g, tip_blend=TIP_BLEND))
     return Case.model_validate(dict(name="split", flow=dict(mach=mach, alpha_deg=1.0), blocks=[lower, upper],
                                     interfaces=[dict(faces=["lower.zmax", "upper.zmin"])],
                                     run=run or dict(steady=dict(max_iter=3000))))
 
 
-def _crossing_case(mach, z_i, run=None, coefficients="nasa_ames", upper_grid=None):
+def _crossing_case(mach, z_i, run=None, coefficients="nasa_ames", upper_grid=None, grid=None):
     """The full-span wing (left and right AGARD wings) below an empty vertical block, as the tail's
     horizontal and vertical blocks. The full-span grid's right half is the half-span grid (the same
     span faces, half the outboard extension in block spans, the same tip blend)."""
+    g = dict(GRID, **(grid or {}))
     lower = dict(name="lower", surfaces=[dict(name="wing_left", **WING, n_span=8, side="left"),
                                          dict(name="wing", **WING, n_span=8)],
-                 grid=dict(GRID, y_outboard=0.5 * GRID["y_outboard"], tip_blend=TIP_BLEND), faces=dict(ymin="farfield"))
+                 grid=dict(g, y_outboard=0.5 * g["y_outboard"], tip_blend=TIP_BLEND), faces=dict(ymin="farfield"))
     # the vertical block's grid: uniform over the wing's whole x range (root leading edge to tip
     # trailing edge, 1.17 m) and, upward from the interface, cells as high as the lower block's top ones
     upper = dict(name="upper", orientation="vertical", origin=[0.0, 0.0, z_i],
                  mapping=dict(name="fin_grid", planform=dict(root_chord=1.2, tip_chord=1.2, semispan=0.4)),
-                 grid={**GRID, **dict(n_chord=32, cluster_le=0.0, cluster_te=0.0, n_span=10, cluster_tip=0.0,
+                 grid={**g, **dict(n_chord=32, cluster_le=0.0, cluster_te=0.0, n_span=10, cluster_tip=0.0,
                                        y_outboard=6.0), **(upper_grid or {})})
     return Case.model_validate(dict(name="crossing", flow=dict(mach=mach, alpha_deg=1.0, coefficients=coefficients),
                                     blocks=[lower, upper],
@@ -105,8 +123,8 @@ def test_split_block_526_reproduces_single_block_m05(sweep_upper, methods):
     assert abs(dcl) < 5e-3 and dcp < 1e-2
 
 
-CROSSING_M09 = pytest.mark.xfail(strict=False, reason="not met at M = 0.9: CL +1.7 %, Cp 2.0 % of the peak "
-                                  "(grid refinement and the vertical block's own grid do not reduce it; open)")
+CROSSING_M09 = pytest.mark.xfail(strict=False, reason="not met at M = 0.9: CL +1.7 %, Cp 2.0 % of the peak; "
+                                  "+1.2 %, 1.3 % with the blocks' extents matched (PITCH_GRID_CROSSING); open")
 
 
 @pytest.mark.parametrize("mach", [0.5, pytest.param(0.9, marks=[pytest.mark.slow, CROSSING_M09])])
@@ -134,18 +152,21 @@ def test_split_block_526_reproduces_single_block_m09():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=False, reason="not met: split +1.9 % / -1.7 deg, crossing -1.9 % / -0.3 deg with "
-                   "6 internal iterations; with 24 the single block itself moves by 1.5 % (open)")
 @pytest.mark.parametrize("layout", ["split", "crossing"])
 def test_pitching_wing_first_harmonic_lift_m09(layout):
     """First-harmonic lift of the wing pitching about half its root chord, M = 0.9, k = 0.2 (the
-    issue's bounds: 1 % in magnitude, 1 deg in phase). Measured: split +1.9 % and -1.66 deg,
-    crossing -1.9 % and -0.26 deg (6 internal iterations per step; with 24, single 3.620 against
-    split 3.761, +3.9 %, -1.39 deg: the internal iterations do not reach their tolerance in either
-    model, so the harmonic depends on their number)."""
+    issue's bounds: 1 % in magnitude, 1 deg in phase), on one domain for both layouts
+    (``PITCH_GRID``). Measured: split +0.05 % and -0.20 deg, crossing -0.66 % and +0.23 deg
+    (with the upstream faces 5 chords ahead and the crossing's blocks of unequal extents:
+    +4.0 % / -1.3 deg and about -1.9 %)."""
     z_i = _interface_height(0.9)
-    single = execute(prepare(_single(0.9, run=PITCH)))
-    multi = execute(prepare(_split_case(0.9, z_i, 40.0, run=PITCH) if layout == "split" else _crossing_case(0.9, z_i, run=PITCH)))
+    if layout == "split":
+        single = execute(prepare(_single(0.9, run=PITCH, grid=PITCH_GRID)))
+        multi = execute(prepare(_split_case(0.9, z_i, 40.0, run=PITCH, grid=PITCH_GRID)))
+    else:
+        single = execute(prepare(_single(0.9, run=PITCH, grid=PITCH_GRID_CROSSING)))
+        multi = execute(prepare(_crossing_case(0.9, z_i, run=PITCH, grid=PITCH_GRID_CROSSING,
+                                               upper_grid=PITCH_UPPER_CROSSING)))
     assert single.error is None and multi.error is None
     a, b = single.forced.harmonics["CL"], multi.forced.harmonics["CL"]
     mag, phase = abs(b) / abs(a) - 1.0, np.degrees(np.angle(b / a))
