@@ -19,7 +19,9 @@ same lower grid; the first-harmonic lift of the pitching wing (M = 0.9, k = 0.2)
 the extents matched it is +1.16 %, 1.32 %. Refining the vertical block (64 instead of 32 cells in
 x, 20 instead of 10 upward, half the lateral spacing) changes it by < 0.05 %; it falls with the
 interface height (0.39 / 0.65 / 1.27 root chords above the wing: +1.66 / +0.98 / +0.44 %), and
-the largest Cp difference is at the leading edge next to the root. The split changes the discretisation only through the interpolated ghost
+the largest Cp difference is at the leading edge next to the root. Classical coefficients
+(G = H = 0) give +1.77 %: it is not the NASA Ames cross-flow term, which the vertical block
+applies along its own span axis (global z). The split changes the discretisation only through the interpolated ghost
 planes (cubic, O(h^3) in the donor spacing: about 0.1 % at these spacings) and the other grid
 above the plane; the interface plane is put on a face of the single block's grid so that the
 cells below it are the same. Coarse grids (16 x 8 wing cells) keep the default-suite runs short;
