@@ -26,12 +26,44 @@ def _rect(semispan, chord=1.0):
 @pytest.mark.parametrize("n_gl", [0, 64])
 @pytest.mark.parametrize("om", [0.0, 0.8, 6.0])
 def test_compiled_aic_matches_numpy_twin(om, n_gl):
-    """AGARD 445.6 planform, 5 x 4 boxes, M = 0.678, I1 by the exponential fit (n_gl = 0) and by
-    quadrature: agree to 1e-12 relative (observed 1.9e-15)."""
+    """AGARD 445.6 planform, 5 x 4 boxes, M = 0.678, I1 by the exponential fit (n_gl = 0: the kept
+    geometry path of the k method) and by quadrature: agree to 1e-12 relative (observed 1.9e-15)."""
     lat = BoxLattice.from_planform(agard445_planform(), 5, 4, n_gl=n_gl)
     D = lat.aic(0.678, om)
     gl = np.polynomial.legendre.leggauss(n_gl) if n_gl else (None, None)
     Dr = R.aic(lat.P, lat.A, lat.B, lat.dx, 0.678, om, *gl)
+    assert np.max(np.abs(D - Dr)) < 1e-12 * np.max(np.abs(Dr))
+
+
+def test_kept_geometry_matches_the_direct_kernel(monkeypatch):
+    """The fit path of the k method (steady part and frequency-independent kernel geometry kept per
+    Mach number, `kernels.fit_geometry` / `aic_fit`) gives the influence matrix of the direct kernel
+    (`kernels.aic`, everything per call) to round-off: 1e-13 of the largest entry (observed 7e-16
+    on 20 x 14 boxes), at two Mach numbers in turn (the kept geometry is replaced) and after the
+    box arrays are moved in place (it is recomputed). The direct kernel, used where the geometry
+    would exceed GEOMETRY_CACHE_BYTES, is tested against the NumPy twin here too."""
+    from aerotsd.linear import dlm, kernels as K
+
+    lat = BoxLattice.from_planform(agard445_planform(), 10, 7)
+
+    def direct(mach, om):
+        D = np.empty((lat.n, lat.n), dtype=complex)
+        z = np.zeros(0)
+        K.aic(lat.P, lat.A, lat.B, lat.dx, mach, om, z, z, K.LASCHKA_A, K.LASCHKA_C, D)
+        return D
+
+    for mach, om in [(0.678, 0.0), (0.678, 0.2), (0.678, 6.0), (0.9, 1.1), (0.678, 1.1)]:
+        Dd = direct(mach, om)
+        assert np.max(np.abs(lat.aic(mach, om) - Dd)) < 1e-13 * np.max(np.abs(Dd)), (mach, om)
+        assert lat._geometry[0][0] == mach
+    lat.P[:, 0] += 0.05
+    Dd = direct(0.678, 1.1)
+    assert np.max(np.abs(lat.aic(0.678, 1.1) - Dd)) < 1e-13 * np.max(np.abs(Dd))
+    monkeypatch.setattr(dlm, "GEOMETRY_CACHE_BYTES", 0)
+    small = BoxLattice.from_planform(agard445_planform(), 5, 4)
+    D = small.aic(0.678, 0.8)
+    assert small._geometry is None
+    Dr = R.aic(small.P, small.A, small.B, small.dx, 0.678, 0.8)
     assert np.max(np.abs(D - Dr)) < 1e-12 * np.max(np.abs(Dr))
 
 

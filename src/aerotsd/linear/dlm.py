@@ -4,7 +4,10 @@ The linear frequency-domain counterpart of the TSD solver, used as a cross-check
 same modes (splined with the infinite plate spline), same generalised-force definition
 Q_rs = q_inf int dCp_s h_r dS. Boxes: ``n_span`` strips x ``n_chord`` equal chordwise boxes; a
 pressure doublet on each box's quarter-chord line, the normalwash imposed at its three-quarter
-chord mid-span point (influence matrix: `reference.py`, compiled in `kernels.py`).
+chord mid-span point (influence matrix: `reference.py`, compiled in `kernels.py`). With the
+exponential fit (``n_gl = 0``) the part of the kernel that does not depend on the frequency (the
+steady horseshoes; per kernel point u1, R and the fit's e^{-c |u1|}) is computed once per Mach
+number and kept on the lattice; each omega then adds only its phases and the fit's terms.
 
 Flutter (k method): for each reduced frequency k = omega b / U the modal equations
 [-omega^2 M + (1 + i g) K - q_inf A(k)] q = 0 with q_inf = rho (omega b / k)^2 / 2 become the
@@ -24,6 +27,10 @@ from . import kernels as K
 
 __all__ = ["BoxLattice", "modal_boxes", "KMethodResult", "k_method"]
 
+#: largest k-independent kernel geometry kept per lattice (376 bytes per box pair: up to 845 boxes);
+#: larger lattices compute every influence matrix from scratch (`kernels.aic`, the same values)
+GEOMETRY_CACHE_BYTES = 256 * 2**20
+
 
 @dataclass
 class BoxLattice:
@@ -37,6 +44,7 @@ class BoxLattice:
     area: np.ndarray   # [n]
     planform: object = None   # the Planform the boxes were made on (node checks, root chord)
     n_gl: int = 0      # I1: 0 = the exponential fit (reference.py); else Gauss-Legendre points (64: AIC to 1e-4)
+    _geometry: tuple | None = field(default=None, init=False, repr=False, compare=False)   # see _fit_geometry
 
     @classmethod
     def from_planform(cls, planform, n_span: int = 20, n_chord: int = 14, n_gl: int = 0) -> "BoxLattice":
@@ -74,10 +82,43 @@ class BoxLattice:
             raise ValueError(f"mach: the subsonic doublet lattice needs 0 <= M < 1, got {mach}")
         if not (np.isfinite(om) and om >= 0.0):
             raise ValueError(f"omega/U: must be >= 0, got {om}")
-        x, w = np.polynomial.legendre.leggauss(self.n_gl) if self.n_gl else (np.zeros(0), np.zeros(0))
         D = np.empty((self.n, self.n), dtype=np.complex128)
-        K.aic(self.P, self.A, self.B, self.dx, float(mach), float(om), x, w, K.LASCHKA_A, K.LASCHKA_C, D)
+        geo = self._fit_geometry(float(mach))
+        if geo is None:                      # quadrature, or a lattice too large to keep its geometry
+            x, w = np.polynomial.legendre.leggauss(self.n_gl) if self.n_gl else (np.zeros(0), np.zeros(0))
+            K.aic(self.P, self.A, self.B, self.dx, float(mach), float(om), x, w, K.LASCHKA_A, K.LASCHKA_C, D)
+            return D
+        P, A, B, dx, D0, G, idx, W, r1 = geo
+        if om == 0.0:
+            D[:] = D0
+            return D
+        T = np.empty((r1.size, K.LASCHKA_A.size), dtype=np.complex128)
+        TK = np.empty((r1.size, 2))
+        K.fit_table(r1, float(om), K.LASCHKA_A, K.LASCHKA_C, T, TK)
+        K.aic_fit(A, B, P, dx, float(om), D0, G, idx, W, T, TK, D)
         return D
+
+    def _fit_geometry(self, mach: float):
+        """The k-independent part of the fit kernel at Mach ``mach`` (`kernels.fit_geometry`: steady
+        matrix, per point u1, F, the K1 coefficients, the distinct r1 and each point's index into
+        them), kept for the last Mach number and these box arrays; None for the quadrature or where
+        it would exceed GEOMETRY_CACHE_BYTES."""
+        n = self.n
+        if self.n_gl or n * n * (6 * (K.N_GEOM + 2) + 5) * 8 > GEOMETRY_CACHE_BYTES:
+            return None
+        key = (mach, hash(tuple(np.ascontiguousarray(a).tobytes() for a in (self.P, self.A, self.B, self.dx))))
+        if self._geometry is not None and self._geometry[0] == key:
+            return self._geometry[1]
+        D0 = np.empty((n, n))
+        G = np.empty((n, n, 2, 3, K.N_GEOM))
+        R1 = np.empty((n, n, 2, 3))
+        W = np.empty((n, n, 2, 2))
+        P, A, B, dx = (np.ascontiguousarray(a, dtype=float) for a in (self.P, self.A, self.B, self.dx))
+        K.fit_geometry(P, A, B, dx, mach, K.LASCHKA_C, D0, G, R1, W)
+        r1, idx = np.unique(R1, return_inverse=True)
+        geo = (P, A, B, dx, D0, G, idx.reshape(R1.shape).astype(np.int32), W, r1)
+        self._geometry = (key, geo)
+        return geo
 
     def pressures(self, mach: float, om: float, w: np.ndarray) -> np.ndarray:
         """dCp [n, m] for normalwash columns w [n, m] (w/U at the collocation points)."""

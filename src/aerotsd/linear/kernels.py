@@ -133,3 +133,154 @@ def aic(P, A, B, dx, mach, om, gl_x, gl_w, la, lc, D):
                       + (0.5 * qb + yb * qa) * math.log((yb - e) ** 2 / (yb + e) ** 2) + 2.0 * e * qa)
                 acc -= dx[j] / (8.0 * math.pi) * fp
             D[i, j] = acc
+
+
+# --- the k method's path: the k-independent part of every kernel point once per lattice and Mach
+# number (`fit_geometry`), then per omega only what depends on it (`fit_table`, `aic_fit`). Same
+# formulas and operations as `aic` with the fit (n_gl = 0), regrouped: equal to round-off.
+
+#: points of a pair (i, j): [image][pm, p0, pp]; per point in G: u1, F(|u1|), (M r1 / R) / sqrt(1 + u1^2),
+#: e^{-c |u1|}, K1(om = 0) = -(1 + x0 / R)
+N_GEOM = 5
+
+
+@nb.njit(cache=True, inline="always")
+def _fit_point(x0, y0, mach, lc, g):
+    """The k-independent quantities of `_increment` (fit) at (x0, y0) into g[N_GEOM]; returns r1,
+    or -1 where r1 < 1e-12 (the limit -2 (e^{-i om x0} - 1), x0 > 0: g[1] = 1, else g[1] = 0)."""
+    b2 = 1.0 - mach * mach
+    r1 = abs(y0)
+    if r1 < 1e-12:
+        g[0] = 0.0
+        g[1] = 1.0 if x0 > 0.0 else 0.0
+        g[2] = 0.0
+        g[3] = 0.0
+        g[4] = 0.0
+        return -1.0
+    R = math.sqrt(x0 * x0 + b2 * r1 * r1)
+    u1 = (mach * R - x0) / (b2 * r1)
+    ua = abs(u1)
+    g[0] = u1
+    g[1] = 1.0 - ua / math.sqrt(1.0 + ua * ua)
+    g[2] = (mach * r1 / R) / math.sqrt(1.0 + u1 * u1)
+    g[3] = math.exp(-lc * ua)
+    g[4] = -(1.0 + x0 / R)
+    return r1
+
+
+@nb.njit(**_JIT)
+def fit_geometry(P, A, B, dx, mach, lc, D0, G, R1, W):
+    """Once per lattice and Mach: D0[n, n] (out, real) the steady horseshoes of `aic`; per pair,
+    image and parabola point G[n, n, 2, 3, N_GEOM] (out, `_fit_point`) and R1[n, n, 2, 3] (out, r1 or
+    -1); per pair and image W[n, n, 2, 2] (out): 2 e / (ybar^2 - e^2) and ln((ybar - e)^2 / (ybar + e)^2)."""
+    n = dx.size
+    beta = math.sqrt(1.0 - mach * mach)
+    for i in prange(n):
+        px, py = P[i, 0], P[i, 1]
+        for j in range(n):
+            acc = 0.0
+            for image in range(2):
+                if image == 0:
+                    ax, ay, bx, by = A[j, 0], A[j, 1], B[j, 0], B[j, 1]
+                else:
+                    ax, ay, bx, by = B[j, 0], -B[j, 1], A[j, 0], -A[j, 1]
+                w0 = (_trailing(px / beta, py, ax / beta, ay, -1.0)
+                      + _segment(px / beta, py, ax / beta, ay, bx / beta, by)
+                      + _trailing(px / beta, py, bx / beta, by, 1.0))
+                acc += 0.5 * dx[j] * w0
+                e = 0.5 * (by - ay)
+                tl = (bx - ax) / (by - ay)
+                xb = px - 0.5 * (ax + bx)
+                yb = py - 0.5 * (ay + by)
+                R1[i, j, image, 0] = _fit_point(xb + e * tl, yb + e, mach, lc, G[i, j, image, 0])
+                R1[i, j, image, 1] = _fit_point(xb, yb, mach, lc, G[i, j, image, 1])
+                R1[i, j, image, 2] = _fit_point(xb - e * tl, yb - e, mach, lc, G[i, j, image, 2])
+                W[i, j, image, 0] = 2.0 * e / (yb * yb - e * e)
+                W[i, j, image, 1] = math.log((yb - e) ** 2 / (yb + e) ** 2)
+            D0[i, j] = acc
+
+
+@nb.njit(cache=True)
+def fit_table(r1, om, la, lc, T, TK):
+    """Per distinct r1 [m] (-1: the r1 = 0 limit) at omega/U = om: T[m, n_terms] (out) the fit's
+    terms a_n / (n c + i k1), TK[m, 2] (out) k1 = om r1 and 2 Re(1 - i k1 sum a_n / (n c + i k1))."""
+    k1s_all = r1 * om
+    for m in range(r1.size):
+        k1 = k1s_all[m]
+        k1s = k1 * k1
+        s0 = 0.0j
+        for n in range(la.size):
+            nc = (n + 1) * lc
+            g = la[n] / (nc * nc + k1s)
+            t = complex(g * nc, -g * k1)
+            T[m, n] = t
+            s0 += t
+        TK[m, 0] = k1
+        TK[m, 1] = 2.0 * (1.0 - 1j * k1 * s0).real
+
+
+@nb.njit(cache=True, inline="always")
+def _fit_eval(g, r, T, TK, emx):
+    """K1 e^{-i om x0} - K1(om = 0) of `_increment` (fit) from the point's g[N_GEOM], its r1 index r
+    (TK[r, 0] < 0: r1 = 0) and emx = e^{-i om x0}."""
+    k1 = TK[r, 0]
+    if k1 < 0.0:                           # r1 = -1 (om > 0)
+        return -2.0 * (emx - 1.0) * g[1]
+    u1 = g[0]
+    e = g[3]
+    en = 1.0
+    s = 0.0j
+    for n in range(T.shape[1]):
+        en *= e
+        s += T[r, n] * en
+    ph = -k1 * u1
+    eph = complex(math.cos(ph), math.sin(ph))
+    ez = eph if u1 >= 0.0 else eph.conjugate()
+    a = ez * (g[1] - 1j * k1 * s)
+    if u1 >= 0.0:
+        i1 = a
+    else:
+        i1 = complex(TK[r, 1] - a.real, a.imag)
+    k = -i1 - g[2] * eph
+    return k * emx - g[4]
+
+
+@nb.njit(cache=True, inline="always")
+def _emx(om, x):
+    return complex(math.cos(om * x), -math.sin(om * x))
+
+
+@nb.njit(**_JIT)
+def aic_fit(A, B, P, dx, om, D0, G, IDX, W, T, TK, D):
+    """D[n, n] (out, complex) = D0 + the oscillatory increment of `aic` (fit) at omega/U = om > 0,
+    from `fit_geometry`'s D0, G, W, the r1 index IDX[n, n, 2, 3] into `fit_table`'s T, TK."""
+    n = dx.size
+    for i in prange(n):
+        px = P[i, 0]
+        for j in range(n):
+            ax, ay, bx, by = A[j, 0], A[j, 1], B[j, 0], B[j, 1]
+            e = 0.5 * (by - ay)
+            tl = (bx - ax) / (by - ay)
+            xb = px - 0.5 * (ax + bx)
+            em_m = _emx(om, xb + e * tl)      # the image's pp
+            em_0 = _emx(om, xb)
+            em_p = _emx(om, xb - e * tl)      # the image's pm
+            acc = complex(D0[i, j], 0.0)
+            for image in range(2):
+                if image == 0:
+                    ea, eb = em_m, em_p
+                else:
+                    ea, eb = em_p, em_m
+                pm = _fit_eval(G[i, j, image, 0], IDX[i, j, image, 0], T, TK, ea)
+                p0 = _fit_eval(G[i, j, image, 1], IDX[i, j, image, 1], T, TK, em_0)
+                pp = _fit_eval(G[i, j, image, 2], IDX[i, j, image, 2], T, TK, eb)
+                if image == 0:
+                    yb = P[i, 1] - 0.5 * (ay + by)
+                else:
+                    yb = P[i, 1] - 0.5 * (-by + -ay)
+                qa = (pm - 2.0 * p0 + pp) / (2.0 * e * e)
+                qb = (pp - pm) / (2.0 * e)
+                fp = ((yb * yb * qa + yb * qb + p0) * W[i, j, image, 0]
+                      + (0.5 * qb + yb * qa) * W[i, j, image, 1] + 2.0 * e * qa)
+                acc -= dx[j] / (8.0 * math.pi) * fp
+            D[i, j] = acc
