@@ -222,31 +222,43 @@ def fit_table(r1, om, la, lc, T, TK):
 @nb.njit(cache=True, inline="always")
 def _fit_eval(g, r, T, TK, emx):
     """K1 e^{-i om x0} - K1(om = 0) of `_increment` (fit) from the point's g[N_GEOM], its r1 index r
-    (TK[r, 0] < 0: r1 = 0) and emx = e^{-i om x0}."""
+    (TK[r, 0] < 0: r1 = 0) and emx = e^{-i om x0}. Products and quotients of a complex and a real
+    number are written out by parts: the same values as numba's complex arithmetic (which promotes
+    the real factor), with half the operations."""
     k1 = TK[r, 0]
     if k1 < 0.0:                           # r1 = -1 (om > 0)
         return -2.0 * (emx - 1.0) * g[1]
     u1 = g[0]
     e = g[3]
     en = 1.0
-    s = 0.0j
+    sr = 0.0
+    si = 0.0
     for n in range(T.shape[1]):
         en *= e
-        s += T[r, n] * en
+        t = T[r, n]
+        sr += t.real * en
+        si += t.imag * en
     ph = -k1 * u1
-    eph = complex(math.cos(ph), math.sin(ph))
-    ez = eph if u1 >= 0.0 else eph.conjugate()
-    a = ez * (g[1] - 1j * k1 * s)
+    c = math.cos(ph)
+    sn = math.sin(ph)
+    # a = ez (F - i k1 s), ez = eph (u1 >= 0) or its conjugate
+    br = g[1] + k1 * si
+    bi = -k1 * sr
+    szn = sn if u1 >= 0.0 else -sn
+    ar = c * br - szn * bi
+    ai = c * bi + szn * br
     if u1 >= 0.0:
-        i1 = a
+        i1r = ar
     else:
-        i1 = complex(TK[r, 1] - a.real, a.imag)
-    k = -i1 - g[2] * eph
-    return k * emx - g[4]
+        i1r = TK[r, 1] - ar
+    kr = -i1r - g[2] * c
+    ki = -ai - g[2] * sn
+    return complex(kr * emx.real - ki * emx.imag - g[4], kr * emx.imag + ki * emx.real)
 
 
 @nb.njit(cache=True, inline="always")
 def _emx(om, x):
+    """e^{-i om x}."""
     return complex(math.cos(om * x), -math.sin(om * x))
 
 
@@ -265,7 +277,8 @@ def aic_fit(A, B, P, dx, om, D0, G, IDX, W, T, TK, D):
             em_m = _emx(om, xb + e * tl)      # the image's pp
             em_0 = _emx(om, xb)
             em_p = _emx(om, xb - e * tl)      # the image's pm
-            acc = complex(D0[i, j], 0.0)
+            accr = D0[i, j]
+            acci = 0.0
             for image in range(2):
                 if image == 0:
                     ea, eb = em_m, em_p
@@ -278,9 +291,18 @@ def aic_fit(A, B, P, dx, om, D0, G, IDX, W, T, TK, D):
                     yb = P[i, 1] - 0.5 * (ay + by)
                 else:
                     yb = P[i, 1] - 0.5 * (-by + -ay)
-                qa = (pm - 2.0 * p0 + pp) / (2.0 * e * e)
-                qb = (pp - pm) / (2.0 * e)
-                fp = ((yb * yb * qa + yb * qb + p0) * W[i, j, image, 0]
-                      + (0.5 * qb + yb * qa) * W[i, j, image, 1] + 2.0 * e * qa)
-                acc -= dx[j] / (8.0 * math.pi) * fp
-            D[i, j] = acc
+                # the parabola qa eta^2 + qb eta + p0 and its finite-part integral of `aic`, by parts
+                d2 = 2.0 * e * e
+                d1 = 2.0 * e
+                qar = (pm.real - 2.0 * p0.real + pp.real) / d2
+                qai = (pm.imag - 2.0 * p0.imag + pp.imag) / d2
+                qbr = (pp.real - pm.real) / d1
+                qbi = (pp.imag - pm.imag) / d1
+                w0 = W[i, j, image, 0]
+                w1 = W[i, j, image, 1]
+                fr = ((yb * yb * qar + yb * qbr + p0.real) * w0 + (0.5 * qbr + yb * qar) * w1 + 2.0 * e * qar)
+                fi = ((yb * yb * qai + yb * qbi + p0.imag) * w0 + (0.5 * qbi + yb * qai) * w1 + 2.0 * e * qai)
+                c8 = dx[j] / (8.0 * math.pi)
+                accr -= c8 * fr
+                acci -= c8 * fi
+            D[i, j] = complex(accr, acci)
