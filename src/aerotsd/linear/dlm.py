@@ -115,8 +115,8 @@ class BoxLattice:
         W = np.empty((n, n, 2, 2))
         P, A, B, dx = (np.ascontiguousarray(a, dtype=float) for a in (self.P, self.A, self.B, self.dx))
         K.fit_geometry(P, A, B, dx, mach, K.LASCHKA_C, D0, G, R1, W)
-        r1, idx = np.unique(R1, return_inverse=True)
-        geo = (P, A, B, dx, D0, G, idx.reshape(R1.shape).astype(np.int32), W, r1)
+        r1 = np.unique(R1)
+        geo = (P, A, B, dx, D0, G, np.searchsorted(r1, R1).astype(np.int32), W, r1)
         self._geometry = (key, geo)
         return geo
 
