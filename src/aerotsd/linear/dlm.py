@@ -92,7 +92,7 @@ class BoxLattice:
         if om == 0.0:
             D[:] = D0
             return D
-        T = np.empty((r1.size, K.LASCHKA_A.size), dtype=np.complex128)
+        T = np.empty((r1.size, K.N_TERMS), dtype=np.complex128)
         TK = np.empty((r1.size, 2))
         K.fit_table(r1, float(om), K.LASCHKA_A, K.LASCHKA_C, T, TK)
         K.aic_fit(A, B, P, dx, float(om), D0, G, idx, W, T, TK, D)

@@ -15,6 +15,8 @@ _JIT = dict(parallel=True, cache=True, fastmath=False, error_model="numpy")
 LASCHKA_A = np.array([0.24186198, -2.7918027, 24.991079, -111.59196, 271.43549, -305.75288, -41.18363,
                       545.98537, -644.78155, 328.72755, -64.279511])
 LASCHKA_C = 0.372
+#: its number of terms, a compile-time constant of `aic_fit` (the series loop unrolled)
+N_TERMS = LASCHKA_A.size
 
 
 @nb.njit(cache=True, inline="always")
@@ -202,7 +204,7 @@ def fit_geometry(P, A, B, dx, mach, lc, D0, G, R1, W):
 
 @nb.njit(cache=True)
 def fit_table(r1, om, la, lc, T, TK):
-    """Per distinct r1 [m] (-1: the r1 = 0 limit) at omega/U = om: T[m, n_terms] (out) the fit's
+    """Per distinct r1 [m] (-1: the r1 = 0 limit) at omega/U = om: T[m, N_TERMS] (out) the fit's
     terms a_n / (n c + i k1), TK[m, 2] (out) k1 = om r1 and 2 Re(1 - i k1 sum a_n / (n c + i k1))."""
     k1s_all = r1 * om
     for m in range(r1.size):
@@ -233,7 +235,7 @@ def _fit_eval(g, r, T, TK, emx):
     en = 1.0
     sr = 0.0
     si = 0.0
-    for n in range(T.shape[1]):
+    for n in range(N_TERMS):             # T[:, :N_TERMS]
         en *= e
         t = T[r, n]
         sr += t.real * en
