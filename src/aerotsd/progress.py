@@ -117,37 +117,42 @@ class Progress:
         if self.quiet:
             yield st
             return
-        if not self.interactive:
-            try:
-                yield st
-            except BaseException as exc:
-                st.stopped = type(exc).__name__
-                raise
-            finally:
-                st.sync()
-                print(st.summary(), file=self.stream, flush=True)
-            return
-        outer = self._bar is None
-        if outer:
-            self._bar = self._live()
-            self._bar.start()
-        bar = self._bar
-        st._bar, st._task = bar, bar.add_task(name, total=total, note="", unit=unit)
-        stop = threading.Event()
-        poller = None
-        if count is not None or note is not None:
-            def poll():
-                while not stop.wait(self.poll_s):
-                    st.sync()
-
-            poller = threading.Thread(target=poll, name=f"progress {name}", daemon=True)
-            poller.start()
+        close = self._open_live(st) if self.interactive else self._open_plain(st)
         try:
             yield st
         except BaseException as exc:
             st.stopped = type(exc).__name__
             raise
         finally:
+            close()
+
+    def _open_plain(self, st):
+        """Non-interactive output: one summary line when the stage ends; returns the closer."""
+        def close():
+            st.sync()
+            print(st.summary(), file=self.stream, flush=True)
+        return close
+
+    def _open_live(self, st):
+        """A live bar for the stage (the outer stage owns the display) and, with ``count`` or
+        ``note`` callables, a thread polling them; returns the closer."""
+        outer = self._bar is None
+        if outer:
+            self._bar = self._live()
+            self._bar.start()
+        bar = self._bar
+        st._bar, st._task = bar, bar.add_task(st.name, total=st.total, note="", unit=st.unit)
+        stop = threading.Event()
+        poller = None
+        if st.count_fn is not None or st.note_fn is not None:
+            def poll():
+                while not stop.wait(self.poll_s):
+                    st.sync()
+
+            poller = threading.Thread(target=poll, name=f"progress {st.name}", daemon=True)
+            poller.start()
+
+        def close():
             stop.set()
             if poller is not None:
                 poller.join()
@@ -159,6 +164,7 @@ class Progress:
             else:                       # an inner stage: its line stays above the live bars
                 bar.remove_task(st._task)
                 bar.console.print(st.summary(), markup=False, highlight=False)
+        return close
 
     def track(self, items, name: str, unit: str = "items", note=None):
         """Iterate ``items`` inside one stage; ``note(item)`` labels the item being worked on."""

@@ -7,23 +7,27 @@ import io
 import re
 import textwrap
 import time
+from pathlib import Path
+
+import yaml
 
 from aerotsd.cli import main
 from aerotsd.progress import Progress
 
-FORCED = """
-name: pitch
-flow: {mach: 0.8}
-geometry: {planform: agard445, section: NACA 65A004}
-grid: {n_chord: 10, n_span: 5, dz0: 0.06, x_upstream: 4, x_downstream: 5, z_far: 4, y_outboard: 1.0}
-run:
-  kind: forced
-  steady: {max_iter: 40}
-  motion: {kind: pitch, amplitude_deg: 0.5, reduced_frequency: 0.2}
-  steps_per_cycle: 8
-  cycles: 2
-output: {plots: false}
-"""
+DATA = Path(__file__).resolve().parents[1] / "data"
+
+
+def _forced(mach=0.8, motion=None, cycles=2):
+    """The coarse pitching wing (tests/data/coarse_pitch.yaml), 40 steady iterations and
+    ``cycles`` cycles of 8 steps."""
+    d = yaml.safe_load((DATA / "coarse_pitch.yaml").read_text())
+    d["flow"]["mach"] = mach
+    d["run"].update(steady=dict(max_iter=40), steps_per_cycle=8, cycles=cycles)
+    d["run"]["motion"].update(motion or {})
+    return yaml.safe_dump(d)
+
+
+FORCED = _forced()
 
 # one response of 6 steps on a 8 x 4 wing grid: too short to identify (the point fails in the
 # search), which is all these tests need (seconds)
@@ -90,8 +94,7 @@ def test_cli_run_quiet_prints_nothing_and_log_gets_the_stages(tmp_path, capsys):
 def test_diverging_stage_says_it_stopped(tmp_path, capsys):
     """A plunge of 1000 root chords diverges in the forced march: its stage line gives the steps
     done before (0 of 3 cycles) and says it stopped, by SolverDivergence."""
-    text = FORCED.replace("kind: pitch, amplitude_deg: 0.5", "kind: plunge, amplitude_deg: 1000.0").replace(
-        "mach: 0.8", "mach: 0.9").replace("cycles: 2", "cycles: 3")
+    text = _forced(mach=0.9, motion=dict(kind="plunge", amplitude_deg=1000.0), cycles=3)
     assert main(["run", str(_case(tmp_path, text)), "-o", str(tmp_path / "out")]) == 3
     steady, forced = _lines(capsys.readouterr().err.split("error:")[0])
     assert steady["stopped"] is None

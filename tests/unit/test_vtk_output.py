@@ -18,19 +18,7 @@ from aerotsd.multiblock.block import rotation
 
 meshio = pytest.importorskip("meshio")
 
-PITCH = """
-name: pitch
-flow: {mach: 0.8}
-geometry: {planform: agard445, section: NACA 65A004}
-grid: {n_chord: 10, n_span: 5, dz0: 0.06, x_upstream: 4, x_downstream: 5, z_far: 4, y_outboard: 1.0}
-run:
-  kind: forced
-  steady: {max_iter: 100}
-  motion: {kind: pitch, amplitude_deg: 0.5, reduced_frequency: 0.2}
-  steps_per_cycle: 16
-  cycles: 1
-output: {plots: false}
-"""
+PITCH = (Path(__file__).resolve().parents[1] / "data" / "coarse_pitch.yaml").read_text()
 
 
 @pytest.fixture(scope="module")
