@@ -493,6 +493,34 @@ def surface_loads(res: RunResult, block_loads: list[Loads]) -> dict:
     return out
 
 
+def _surface_fields(sl: dict) -> dict:
+    """Per-surface loads of one step for the harmonics: force, moment, pivot and control hinges."""
+    fields = {}
+    for name, s in sl.items():
+        fields[f"{name}/force"] = s.force
+        fields[f"{name}/moment"] = s.moment
+        if s.hinge is not None:
+            fields[f"{name}/hinge"] = np.array(s.hinge)
+        for c, v in s.controls.items():
+            fields[f"{name}/{c}_hinge"] = np.array(v)
+    return fields
+
+
+def block_record(res: RunResult, x_ref: float = 0.25):
+    """record(solver, dt, scheme) for run_forced on one block: its CL, CM, section loads and Cp
+    and, when it holds several surfaces (the horizontal tails alone), each surface's loads as
+    :func:`configuration_record` gives them."""
+    several = sum(len(b.surfaces) for b in res.blocks) > 1
+
+    def record(solver, dt, sch):
+        L = compute_loads(solver, dt, sch, x_ref=x_ref)
+        fields = dict(cl=L.cl, cm=L.cm, cp_up=L.cp_up, cp_lo=L.cp_lo)
+        if several:
+            fields.update(_surface_fields(surface_loads(res, [L])))
+        return L.CL, L.CM, fields
+    return record
+
+
 def configuration_record(res: RunResult, x_ref: float = 0.25):
     """record(solver, dt, scheme) for run_forced on several blocks: CL (global lift over the reference
     area), CM, and per-surface loads and Cp for the harmonics."""
@@ -504,14 +532,7 @@ def configuration_record(res: RunResult, x_ref: float = 0.25):
         sl = surface_loads(res, bl)
         lift = sum(s.force[2] for s in sl.values())
         pitch = sum(s.moment[1] for s in sl.values())
-        fields = {}
-        for name, s in sl.items():
-            fields[f"{name}/force"] = s.force
-            fields[f"{name}/moment"] = s.moment
-            if s.hinge is not None:
-                fields[f"{name}/hinge"] = np.array(s.hinge)
-            for c, v in s.controls.items():
-                fields[f"{name}/{c}_hinge"] = np.array(v)
+        fields = _surface_fields(sl)
         for b, L in zip(res.blocks, bl):
             fields[f"{b.name}/cp_up"] = L.cp_up
             fields[f"{b.name}/cp_lo"] = L.cp_lo
@@ -569,7 +590,7 @@ def execute(res: RunResult, log=None, progress=None) -> RunResult:
                            time_order=case.run.time_order,
                            max_inner=case.run.max_inner, inner_tol=case.run.inner_tol,
                            x_ref=x_ref, history=res.forced, log=log,
-                           record=configuration_record(res, x_ref) if res.multiblock else None)
+                           record=(configuration_record if res.multiblock else block_record)(res, x_ref))
     except SolverDivergence as exc:
         res.error = str(exc)
     finally:

@@ -114,3 +114,29 @@ def test_interface_faces_must_face_each_other():
     h, v = (b.solver for b in res.blocks)
     with pytest.raises(InterfaceError, match="do not face each other"):
         Interface(h, "zmax", v, "ymax")
+
+
+def test_one_block_with_several_surfaces_records_their_harmonics():
+    """The horizontal tails alone (one block: both tails and the plate between) pitching about
+    their pivots: the forced run records each surface's loads as on several blocks (the pivot
+    moments of the horizontal tails among the harmonics), the single block's CL and Cp as before.
+    At alpha = beta = 0 the flow is mirror-symmetric: the left and right pivot moments are equal to
+    1e-12 of their size (round-off) and not zero; the plate does not pivot."""
+    from pathlib import Path
+
+    from aerotsd.run import execute
+
+    data = yaml.safe_load((Path(__file__).resolve().parents[1] / "data" / "coarse_tail.yaml").read_text())
+    data["blocks"] = data["blocks"][:1]
+    del data["interfaces"]
+    data["run"] = dict(kind="forced", steady=dict(max_iter=60),
+                       motion=dict(kind="pitch", surfaces=["ht_left", "ht_right"], amplitude_deg=0.5,
+                                   reduced_frequency=0.2), steps_per_cycle=8, cycles=1, max_inner=3)
+    data["output"] = dict(plots=False)
+    res = execute(prepare(Case.model_validate(data)))
+    assert res.error is None
+    h = res.forced.harmonics
+    assert {"CL", "cp_up", "ht_left/hinge", "ht_right/hinge", "hfus/force"} <= set(h)
+    assert "hfus/hinge" not in h
+    left, right = complex(np.ravel(h["ht_left/hinge"])[0]), complex(np.ravel(h["ht_right/hinge"])[0])
+    assert abs(right) > 0.0 and abs(left - right) <= 1e-12 * abs(right)
