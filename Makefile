@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test validate bench euler euler-table clean
+.PHONY: demo test validate bench euler euler-table euler-tail clean
 
 $(STAMP): pyproject.toml
 	python3 -m venv $(VENV)
@@ -26,6 +26,13 @@ validate: $(STAMP)
 # when started again; `make euler-table` prints the TSD-vs-Euler tables from the committed CSVs.
 euler: $(STAMP)
 	NUMBA_NUM_THREADS=1 $(PY) validation/euler/euler2d.py all --background
+
+# Euler reference of the horizontal + vertical tail (3-D, snappyHexMesh; validation/euler/README.md):
+# M = 0.90 and 0.95 one after the other, in the background, one core, niced, restartable.
+# EULER_TAIL_MESH=coarse|medium|fine (default coarse).
+EULER_TAIL_MESH ?= coarse
+euler-tail: $(STAMP)
+	NUMBA_NUM_THREADS=1 $(PY) validation/euler/tail3d.py run --mesh $(EULER_TAIL_MESH) --background
 
 euler-table: $(STAMP)
 	NUMBA_NUM_THREADS=1 $(PY) validation/euler/table.py --json validation/euler/reference/tsd_vs_euler.json

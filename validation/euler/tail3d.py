@@ -646,6 +646,8 @@ def extract(keys, mesh: str, outdir: Path = REFERENCE, log=print, note: str = ""
         rec = d / "wall_time.json"
         wall = json.loads(rec.read_text())["wall_time_s"] if rec.exists() else float("nan")
         sp = st["spec"]
+        ts = [t for t in foam.written_times(d) if t > 0]
+        interval = int(ts[-1] - ts[-2]) if len(ts) > 1 else 0
         meta = {
             "case": case_name(key), "geometry": f"{CASES[key].relative_to(ROOT)} (TSD case file; BodySpec {BodySpec().__dict__})",
             "mach": flow.mach, "alpha_deg": flow.alpha_deg,
@@ -658,7 +660,7 @@ def extract(keys, mesh: str, outdir: Path = REFERENCE, log=print, note: str = ""
             "boundary": "slip wall; freestreamVelocity / freestreamPressure far field",
             "started_from": "uniform flow",
             "iterations": r["iterations"],
-            "residual": f"rms d(rho)/rho_inf per iteration over the last {RUNS[mesh].write_every} = {r['drho_rms_per_iter']:.2e}; "
+            "residual": f"rms d(rho)/rho_inf per iteration over the last {interval} = {r['drho_rms_per_iter']:.2e}; "
                         f"max |dCp| at the wall over them = {r['dcp_wall_max']:.2e}; "
                         f"largest shock movement at the stations over each of the last two = {r['dmonitor']:.1e} c",
             "wall_time_s": f"{wall:.0f} (one core, nice 10, shared 2-core machine)",
