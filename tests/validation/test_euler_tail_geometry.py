@@ -134,3 +134,31 @@ def test_station_cuts_give_the_tsd_section(tail, tmp_path):
         xyz = c["xyz"][inner]
         zb = xyz[:, 2] if g.orientation == "horizontal" else -xyz[:, 1]      # block z_b
         np.testing.assert_allclose(zb, want, atol=2e-4)
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(__import__("shutil").which("snappyHexMesh") is None, reason="OpenFOAM not installed")
+def test_coarse_mesh_snaps_to_the_tsd_surface(tail, tmp_path):
+    """Slow (about a minute): the coarse snappyHexMesh mesh has the patches wall and farfield and
+    its wall, cut at the stations, lies on the TSD surface within 5e-4 c_r (measured 1.5e-4; a
+    castellated, unsnapped wall would sit up to half a wall cell, 0.016 c_r, off it)."""
+    import foam
+
+    blocks, bodies = tail
+    d = tmp_path / "case"
+    d.mkdir()
+    foam.write_case(d, foam.FlowSpec(0.9), tail3d.RUNS["coarse"], two_d=False)
+    st = tail3d.build_mesh(d, "coarse", list(bodies.values()), log=lambda s: None)
+    assert set(foam.read_boundary(d)) >= {"wall", "farfield"}
+    assert 50_000 < st["Cells"] < 200_000
+    polys, _ = tail3d.wall_faces(d)
+    cuts = tail3d.station_cuts(tail3d.WallCp3D(polys, np.zeros(len(polys))), blocks)
+    surfs = {g.name: g for gs in blocks.values() for g in gs}
+    for c in cuts:
+        g = surfs[c["surface"]]
+        inner = (c["x_c"] > 0.02) & (c["x_c"] < 0.98)
+        assert inner.sum() >= 10
+        zu, zl = g.placed.surface.surface_z(c["x_c"][inner], np.full(inner.sum(), c["eta"] * g.placed.span))
+        xyz = c["xyz"][inner]
+        zb = xyz[:, 2] if g.orientation == "horizontal" else -xyz[:, 1]
+        np.testing.assert_allclose(zb, zu if c["side"] == "upper" else zl, atol=5e-4)

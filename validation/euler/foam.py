@@ -252,6 +252,7 @@ class RunSpec:
     dcp_tol: float = 5.0e-3
     monitor_tol: float = 2.0e-3
     max_co: float = 0.5
+    keep_times: int = 0        # > 0: after each chunk delete all but the last keep_times written times (3-D disk use)
 
 
 def free_stream_velocity(flow: FlowSpec) -> np.ndarray:
@@ -426,6 +427,9 @@ def run_solver(case: Path, flow: FlowSpec, run: RunSpec, env: dict | None = None
         rec.write_text(json.dumps(dict(wall_time_s=total + wall)))
         if proc.returncode:
             raise RuntimeError(f"rhoCentralFoam failed in {case} (rc {proc.returncode}); see log.solver")
+        if run.keep_times > 0:
+            for t in [t for t in written_times(case) if t > 0][:-run.keep_times]:
+                shutil.rmtree(case / _time_dir(case, t))
         if log:
             r = residual(case, flow, monitor)
             log(f"{case.name}: iteration {r['iterations']}, drho {r['drho_rms_per_iter']:.2e}, "

@@ -313,9 +313,9 @@ MESHES = {
     "medium": Mesh3DSpec(surface_level=6, feature_level=7, bands=((0.05, 6), (0.15, 5), (0.5, 4), (1.5, 3), (4.0, 2), (7.0, 1))),
     "fine": Mesh3DSpec(surface_level=7, feature_level=8, bands=((0.03, 7), (0.1, 6), (0.3, 5), (1.0, 4), (2.5, 3), (5.0, 2), (8.0, 1))),
 }
-RUNS = {"coarse": foam.RunSpec(min_iterations=4000, max_iterations=12000, chunk=500, write_every=250, dcp_tol=0.0),
-        "medium": foam.RunSpec(min_iterations=4000, max_iterations=12000, chunk=500, write_every=250, dcp_tol=0.0),
-        "fine": foam.RunSpec(min_iterations=4000, max_iterations=12000, chunk=500, write_every=250, dcp_tol=0.0)}
+RUNS = {"coarse": foam.RunSpec(min_iterations=4000, max_iterations=12000, chunk=500, write_every=250, dcp_tol=0.0, keep_times=3),
+        "medium": foam.RunSpec(min_iterations=4000, max_iterations=12000, chunk=500, write_every=250, dcp_tol=0.0, keep_times=3),
+        "fine": foam.RunSpec(min_iterations=4000, max_iterations=12000, chunk=500, write_every=250, dcp_tol=0.0, keep_times=3)}
 # a point of the flow region (not on a background cell face)
 LOCATION_IN_MESH = (-3.0137, 0.5123, 2.5311)
 
@@ -512,16 +512,23 @@ def setup(key: str, mesh: str, log=print, body_spec: BodySpec = BodySpec()) -> P
     return d
 
 
-def station_monitor(key: str, blocks: dict, mach: float):
+def station_monitor(case_path: Path, blocks: dict, mach: float):
     """Shock positions (x/c) at every station and side: the run ends when they move less than
-    RunSpec.monitor_tol over each of two successive write intervals."""
+    RunSpec.monitor_tol over each of two successive write intervals. Takes foam.residual's
+    ``foam.WallCp`` (wall-face order, as ``wall_faces``) or a WallCp3D."""
     cs = cp_star_isentropic(mach)
+    geo = {}
 
     def f(w):
-        out = []
-        for st in station_cuts(w, blocks):
-            out.append(shock(st["x_c"], st["cp"], cs).x)
-        return out
+        if not isinstance(w, WallCp3D):
+            if "w" not in geo:
+                polys, _ = wall_faces(case_path)
+                geo["w"] = WallCp3D(polys, np.zeros(len(polys)))
+            g = geo["w"]
+            if len(w.cp) != len(g.polys):
+                raise ValueError(f"{case_path}: {len(w.cp)} wall values for {len(g.polys)} wall faces")
+            w = WallCp3D(g.polys, np.asarray(w.cp), g.lo, g.hi)
+        return [shock(st["x_c"], st["cp"], cs).x for st in station_cuts(w, blocks)]
     return f
 
 
@@ -531,7 +538,7 @@ def run(keys, mesh: str, log=print) -> None:
         d = setup(key, mesh, log)
         case, _, blocks = load_tail(CASES[key])
         log(f"{d.name}: from iteration {int(foam.written_times(d)[-1])}")
-        r = foam.run_solver(d, flow_of(case), RUNS[mesh], env, log, station_monitor(key, blocks, case.flow.mach))
+        r = foam.run_solver(d, flow_of(case), RUNS[mesh], env, log, station_monitor(d, blocks, case.flow.mach))
         log(f"{d.name}: stopped at {r}")
         extract([key], mesh, log=log)
 
@@ -641,7 +648,7 @@ def extract(keys, mesh: str, outdir: Path = REFERENCE, log=print, note: str = ""
         case, _, blocks = load_tail(CASES[key])
         flow = flow_of(case)
         w = wall_cp3d(d, flow)
-        r = foam.residual(d, flow, station_monitor(key, blocks, flow.mach))
+        r = foam.residual(d, flow, station_monitor(d, blocks, flow.mach))
         st = json.loads((d / "mesh.json").read_text())
         rec = d / "wall_time.json"
         wall = json.loads(rec.read_text())["wall_time_s"] if rec.exists() else float("nan")
