@@ -29,10 +29,11 @@ euler: $(STAMP)
 
 # Euler reference of the horizontal + vertical tail (3-D, snappyHexMesh; validation/euler/README.md):
 # M = 0.90 and 0.95 one after the other, in the background, one core, niced, restartable.
-# EULER_TAIL_MESH=coarse|medium|fine (default coarse).
+# EULER_TAIL_MESH=coarse|medium|fine (default coarse); EULER_TAIL_PROCS=2 runs on both cores (mpirun).
 EULER_TAIL_MESH ?= coarse
+EULER_TAIL_PROCS ?= 1
 euler-tail: $(STAMP)
-	NUMBA_NUM_THREADS=1 $(PY) validation/euler/tail3d.py run --mesh $(EULER_TAIL_MESH) --background
+	NUMBA_NUM_THREADS=1 $(PY) validation/euler/tail3d.py run --mesh $(EULER_TAIL_MESH) --procs $(EULER_TAIL_PROCS) --background
 
 euler-table: $(STAMP)
 	NUMBA_NUM_THREADS=1 $(PY) validation/euler/table.py --json validation/euler/reference/tsd_vs_euler.json

@@ -403,25 +403,58 @@ def set_end_time(case: Path, end: int) -> None:
     cd.write_text(re.sub(r"^endTime\s+\S+;", f"endTime         {end};", cd.read_text(), flags=re.M))
 
 
+def write_decompose_dict(case: Path, procs: int, split: tuple = (1, 2, 1)) -> None:
+    """decomposeParDict for ``procs`` subdomains, method hierarchical (Debian's v1912 has only a
+    stub of scotch); ``split`` the number of pieces along x, y, z (their product = procs)."""
+    if int(np.prod(split)) != procs:
+        raise ValueError(f"procs: {procs} subdomains, but split {split} makes {int(np.prod(split))}")
+    (case / "system" / "decomposeParDict").write_text(_header("dictionary", "decomposeParDict") + f"""\
+numberOfSubdomains {procs};
+method          hierarchical;
+hierarchicalCoeffs {{ n ({split[0]} {split[1]} {split[2]}); delta 0.001; order xyz; }}
+""")
+
+
+def _processor_times(case: Path) -> list[float]:
+    p = case / "processor0"
+    return written_times(p) if p.exists() else []
+
+
 def run_solver(case: Path, flow: FlowSpec, run: RunSpec, env: dict | None = None, log=None,
-               monitor=None) -> dict:
-    """Run rhoCentralFoam serially under ``nice -n 10`` in chunks from the latest written time
-    (restart) until converged (see RunSpec) or ``run.max_iterations``; appends to log.solver and
-    adds the wall time to ``wall_time.json``. ``monitor(WallCp) -> array`` gives the quantities
-    whose change also ends the run. Returns the last residual record."""
+               monitor=None, procs: int = 1, split: tuple | None = None) -> dict:
+    """Run rhoCentralFoam under ``nice -n 10`` in chunks from the latest written time (restart)
+    until converged (see RunSpec) or ``run.max_iterations``; appends to log.solver and adds the wall
+    time to ``wall_time.json``. ``monitor(WallCp) -> array`` gives the quantities whose change also
+    ends the run. Returns the last residual record.
+
+    ``procs`` > 1: decomposed (decomposePar, hierarchical, ``split`` pieces along x, y, z; default
+    all along y), run with ``mpirun --allow-run-as-root -np procs ... -parallel``, and every chunk's
+    new times reconstructed (reconstructPar -newTimes) so that the residual and the extraction read
+    the case directory as in a serial run."""
     env = env or foam_env()
     rec = case / "wall_time.json"
+    if procs > 1 and not _processor_times(case):
+        write_decompose_dict(case, procs, split or (1, procs, 1))
+        with open(case / "log.decomposePar", "w") as out:
+            subprocess.run(["nice", "-n", "10", "decomposePar", "-force", "-latestTime", "-case", str(case)], stdout=out,
+                           stderr=subprocess.STDOUT, env=env, check=True)
     while True:
-        start = int(written_times(case)[-1])
+        start = int(max(written_times(case)[-1], max(_processor_times(case), default=0.0)))
         r = residual(case, flow, monitor)
         done = r["dcp_wall_max"] < run.dcp_tol or r["dmonitor"] < run.monitor_tol
         if start >= run.max_iterations or (done and start >= run.min_iterations):
             return r
         set_end_time(case, min(start + run.chunk, run.max_iterations))
         t0 = time.time()
+        cmd = ["nice", "-n", "10", "rhoCentralFoam", "-case", str(case)]
+        if procs > 1:
+            cmd = ["nice", "-n", "10", "mpirun", "--allow-run-as-root", "-np", str(procs),
+                   "rhoCentralFoam", "-parallel", "-case", str(case)]
         with open(case / "log.solver", "a") as out:
-            proc = subprocess.run(["nice", "-n", "10", "rhoCentralFoam", "-case", str(case)], stdout=out,
-                                  stderr=subprocess.STDOUT, env=env)
+            proc = subprocess.run(cmd, stdout=out, stderr=subprocess.STDOUT, env=env)
+            if procs > 1 and proc.returncode == 0:
+                proc = subprocess.run(["nice", "-n", "10", "reconstructPar", "-newTimes", "-case", str(case)],
+                                      stdout=out, stderr=subprocess.STDOUT, env=env)
         wall = time.time() - t0
         total = json.loads(rec.read_text())["wall_time_s"] if rec.exists() else 0.0
         rec.write_text(json.dumps(dict(wall_time_s=total + wall)))
@@ -430,6 +463,9 @@ def run_solver(case: Path, flow: FlowSpec, run: RunSpec, env: dict | None = None
         if run.keep_times > 0:
             for t in [t for t in written_times(case) if t > 0][:-run.keep_times]:
                 shutil.rmtree(case / _time_dir(case, t))
+            for pdir in sorted(case.glob("processor*")):
+                for t in [t for t in written_times(pdir) if t > 0][:-run.keep_times]:
+                    shutil.rmtree(pdir / _time_dir(pdir, t))
         if log:
             r = residual(case, flow, monitor)
             log(f"{case.name}: iteration {r['iterations']}, drho {r['drho_rms_per_iter']:.2e}, "

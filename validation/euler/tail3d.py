@@ -2,7 +2,7 @@
 
     python validation/euler/tail3d.py stl     [--case M090] [-o DIR]       # closed wall surfaces only
     python validation/euler/tail3d.py mesh    [--case M090] [--mesh coarse]
-    python validation/euler/tail3d.py run     [--case M090 ...] [--mesh coarse] [--background]
+    python validation/euler/tail3d.py run     [--case M090 ...] [--mesh coarse] [--procs 1] [--background]
     python validation/euler/tail3d.py extract [--case M090 ...] [--mesh coarse] [-o DIR]
     python validation/euler/tail3d.py feasibility [--mesh coarse] [--iterations 200]
     python validation/euler/tail3d.py status
@@ -532,13 +532,18 @@ def station_monitor(case_path: Path, blocks: dict, mach: float):
     return f
 
 
-def run(keys, mesh: str, log=print) -> None:
+def run(keys, mesh: str, log=print, procs: int = 1) -> None:
+    """Each case to convergence, one after the other; ``procs`` > 1 runs decomposed with mpirun
+    (foam.run_solver), the decomposition kept between sittings."""
     env = foam.foam_env()
     for key in keys:
         d = setup(key, mesh, log)
         case, _, blocks = load_tail(CASES[key])
-        log(f"{d.name}: from iteration {int(foam.written_times(d)[-1])}")
-        r = foam.run_solver(d, flow_of(case), RUNS[mesh], env, log, station_monitor(d, blocks, case.flow.mach))
+        log(f"{d.name}: from iteration {int(foam.written_times(d)[-1])}, {procs} process(es)")
+        cores = json.loads((d / "cores.json").read_text()) if (d / "cores.json").exists() else []
+        (d / "cores.json").write_text(json.dumps(sorted(set(cores) | {procs})))
+        r = foam.run_solver(d, flow_of(case), RUNS[mesh], env, log, station_monitor(d, blocks, case.flow.mach),
+                            procs=procs)
         log(f"{d.name}: stopped at {r}")
         extract([key], mesh, log=log)
 
@@ -653,6 +658,7 @@ def extract(keys, mesh: str, outdir: Path = REFERENCE, log=print, note: str = ""
         rec = d / "wall_time.json"
         wall = json.loads(rec.read_text())["wall_time_s"] if rec.exists() else float("nan")
         sp = st["spec"]
+        cores = "/".join(map(str, json.loads((d / "cores.json").read_text()))) if (d / "cores.json").exists() else "1"
         ts = [t for t in foam.written_times(d) if t > 0]
         interval = int(ts[-1] - ts[-2]) if len(ts) > 1 else 0
         meta = {
@@ -670,7 +676,7 @@ def extract(keys, mesh: str, outdir: Path = REFERENCE, log=print, note: str = ""
             "residual": f"rms d(rho)/rho_inf per iteration over the last {interval} = {r['drho_rms_per_iter']:.2e}; "
                         f"max |dCp| at the wall over them = {r['dcp_wall_max']:.2e}; "
                         f"largest shock movement at the stations over each of the last two = {r['dmonitor']:.1e} c",
-            "wall_time_s": f"{wall:.0f} (one core, nice 10, shared 2-core machine)",
+            "wall_time_s": f"{wall:.0f} ({cores} core(s), nice 10, shared 2-core machine)",
             "columns": "surface, eta (span fraction), side (block frame: horizontal upper z > 0; vertical upper y < 0), "
                        "x_c (local chord fraction of the crossing segment's midpoint), cp ((p_cell - p_inf)/q_inf of the wall cell), "
                        "x, y, z (global, root chords)",
@@ -717,13 +723,15 @@ def main(argv=None) -> int:
     ap.add_argument("--case", nargs="*", default=None, choices=list(CASES), help="default: both")
     ap.add_argument("--mesh", default="coarse", choices=list(MESHES))
     ap.add_argument("--iterations", type=int, default=200, help="feasibility: solver iterations")
+    ap.add_argument("--procs", type=int, default=1, help="run: MPI processes (1: serial; 2: both cores)")
     ap.add_argument("-o", "--out", type=Path, default=None)
     ap.add_argument("--background", action="store_true", help="detach; log to out/euler_tail/driver.log")
     a = ap.parse_args(argv)
     keys = a.case or list(CASES)
     if a.background:
         OUT.mkdir(parents=True, exist_ok=True)
-        args = [sys.executable, __file__, a.action, "--case", *keys, "--mesh", a.mesh, "--iterations", str(a.iterations)]
+        args = [sys.executable, __file__, a.action, "--case", *keys, "--mesh", a.mesh, "--iterations", str(a.iterations),
+                "--procs", str(a.procs)]
         with open(OUT / "driver.log", "a") as lg:
             p = subprocess.Popen(args, stdout=lg, stderr=subprocess.STDOUT, start_new_session=True)
         (OUT / "driver.pid").write_text(str(p.pid))
@@ -742,7 +750,7 @@ def main(argv=None) -> int:
         for k in keys:
             setup(k, a.mesh, log)
     elif a.action == "run":
-        run(keys, a.mesh, log)
+        run(keys, a.mesh, log, a.procs)
     elif a.action == "extract":
         extract(keys, a.mesh, a.out or REFERENCE, log)
     elif a.action == "feasibility":
