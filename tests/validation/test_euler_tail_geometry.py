@@ -23,6 +23,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+from scipy.integrate import trapezoid
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -98,11 +99,11 @@ def test_volumes_match_the_section_laws(tail):
 
     def panel(s, cr, lam, tau_r, tau_t):
         c = cr * (1.0 - (1.0 - lam) * y)
-        return np.trapezoid(_biconvex_area(tau_r + (tau_t - tau_r) * y, c), y) * s
+        return trapezoid(_biconvex_area(tau_r + (tau_t - tau_r) * y, c), y) * s
 
     def slab(c, tau, width):                         # min(t/2, biconvex half thickness) over the chord
         x = np.linspace(0.0, 1.0, 200001)
-        return 2.0 * np.trapezoid(np.minimum(T_PLATE / 2, 2 * tau * c * x * (1 - x)), x) * c * width
+        return 2.0 * trapezoid(np.minimum(T_PLATE / 2, 2 * tau * c * x * (1 - x)), x) * c * width
 
     horizontal = 2 * panel(0.726, 1.0, 0.2, 0.0565, 0.04) + slab(1.0, 0.0565, 0.4)
     vertical = panel(1.0257, 1.2, 0.3, 0.05, 0.04) + slab(1.2, 0.05, 0.35)
