@@ -11,8 +11,9 @@ loaded and prepared as a run would). Checked against numbers derived here from t
   triangulation, so the tolerance is the STL's print precision (1e-9 c_r) plus round-off;
 - the volume equals the integral of the biconvex section areas (2/3) tau c^2 over the span plus the
   slabs' within 0.3 %: the triangulation is piecewise linear on 64 cosine-spaced chord and 24 per
-  chord span intervals, whose error (second order, about 0.1 % here) is far below what a wrong
-  thickness law (root 5.65 % against tip 4 %: 15 % of the volume) or a missing slab (20 %) would give;
+  chord span intervals, whose error (second order; measured 0.02 % and 0.04 %) is far below what a
+  wrong thickness law (root 5.65 % against tip 4 %: 15 % of the volume) or a missing slab (26 %)
+  would give;
 - cut at the seed's stations like the Euler wall, the bodies give the section height of the TSD
   surface at that station (upper and lower side in the block frame, the fin's upper side y < 0),
   within 2e-4 c_r (the chord-wise linear interpolation error of the cosine-spaced rings at a 4 %
