@@ -170,6 +170,7 @@ def test_tail_flutter_case_errors_name_the_field(tmp_path):
               "structure": {k: v for k, v in d["structure"].items() if k != "parts"}})
 
 
+@pytest.mark.slow      # 35 s; the lattice of a multiblock case stays in tests/unit/test_linear_configuration.py
 def test_tail_doublet_lattice_cross_check_runs_both_models(tmp_path):
     """`aerotsd flutter flutter.yaml --aero dlm --mach 0.5` on the tail (coarse lattice, rigid modes:
     the left tail on its pivot, the rudder on its hinge): each model gets its non-planar lattice

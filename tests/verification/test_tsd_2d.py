@@ -434,7 +434,8 @@ def test_pitching_flat_plate_matches_theodorsen(k):
         assert abs(ph) < 3.0, (name, k, mag, ph)
 
 
-@pytest.mark.parametrize("k", [0.1, 0.2])
+# k = 0.2 in the slow set (23 s; k = 0.1 keeps the compressible unsteady check in the default run)
+@pytest.mark.parametrize("k", [0.1, pytest.param(0.2, marks=pytest.mark.slow)])
 def test_pitching_flat_plate_matches_possio(k):
     """Compressible unsteady flow: M = 0.678 (the AGARD 445.6 point), pitch about c/4, 0.5 deg,
     against Possio's equation (aerotsd.tsd.theory, 400 panels: its own error 5e-4). k = 0.1-0.2
