@@ -24,7 +24,8 @@ HERE = Path(__file__).resolve().parent
 HORIZONTAL = ["ht_left", "plate_left", "plate_right", "ht_right"]
 
 
-def lattice(refine: int):
+def _horizontal_lattice(refine: int, **kw):
+    """The lattice of the horizontal panels of examples/tail_lattice, boxes ``refine`` times refined."""
     sys.path.insert(0, str(HERE.parent / "tail_lattice"))
     try:
         from run import load
@@ -33,22 +34,36 @@ def lattice(refine: int):
     from aerotsd.linear.nonplanar import NonplanarLattice
 
     panels, _ = load(refine=refine)
-    sol = NonplanarLattice.from_panels([p for p in panels if p.name in HORIZONTAL]).derivatives(0.5)["alpha"]
+    return NonplanarLattice.from_panels([p for p in panels if p.name in HORIZONTAL], **kw)
+
+
+def _flat_plate_case(alpha_deg: float, run: dict | None = None):
+    """steady_ht_only_M090.yaml with flat-plate sections at M = 0.5 (and ``run`` if given)."""
+    from aerotsd.io.case import Case, load_case
+    from aerotsd.run import prepare
+
+    case, base = load_case(HERE / "steady_ht_only_M090.yaml")
+    d = case.model_dump(exclude_none=True)
+    d["flow"].update(mach=0.5, alpha_deg=alpha_deg)
+    for b in d["blocks"]:
+        for s in b["surfaces"]:
+            s["section"] = "flat plate"
+            s.pop("tip_section", None)
+    if run is not None:
+        d["run"] = run
+        d.setdefault("output", {})["plots"] = False
+    return prepare(Case.model_validate(d), base)
+
+
+def lattice(refine: int):
+    sol = _horizontal_lattice(refine).derivatives(0.5)["alpha"]
     f, m = sol.force("ht_right"), sol.moment((0.0, 0.0, 0.0), "ht_right")
     return f[2], -m[1] / f[2]
 
 
 def lattice_pitch(refine: int, k: float):
     """(normal force, pivot moment) first harmonics of the right tail per radian of pitch."""
-    sys.path.insert(0, str(HERE.parent / "tail_lattice"))
-    try:
-        from run import load
-    finally:
-        sys.path.pop(0)
-    from aerotsd.linear.nonplanar import NonplanarLattice
-
-    panels, _ = load(refine=refine)
-    lat = NonplanarLattice.from_panels([p for p in panels if p.name in HORIZONTAL], n_gl=0)
+    lat = _horizontal_lattice(refine, n_gl=0)
     om = 2.0 * k                                   # omega / U in root chords^-1
     tails = lat.index(["ht_left", "ht_right"])
     # rotation theta about +y through x = 0.5 (nose up): the normal turns (steady part) and the
@@ -62,37 +77,20 @@ def lattice_pitch(refine: int, k: float):
 
 
 def tsd_pitch(k: float):
-    from aerotsd.io.case import Case, load_case
-    from aerotsd.run import execute, prepare
+    from aerotsd.run import execute
 
-    case, base = load_case(HERE / "steady_ht_only_M090.yaml")
-    d = case.model_dump(exclude_none=True)
-    d["flow"].update(mach=0.5, alpha_deg=0.0)
-    for b in d["blocks"]:
-        for s in b["surfaces"]:
-            s["section"] = "flat plate"
-            s.pop("tip_section", None)
-    d["run"] = dict(kind="forced", steady=dict(max_iter=200),
-                    motion=dict(kind="pitch", surfaces=["ht_left", "ht_right"], amplitude_deg=0.5,
-                                reduced_frequency=k), steps_per_cycle=64, cycles=3, max_inner=8)
-    d.setdefault("output", {})["plots"] = False
-    r = execute(prepare(Case.model_validate(d), base))
+    run = dict(kind="forced", steady=dict(max_iter=200),
+               motion=dict(kind="pitch", surfaces=["ht_left", "ht_right"], amplitude_deg=0.5, reduced_frequency=k),
+               steps_per_cycle=64, cycles=3, max_inner=8)
+    r = execute(_flat_plate_case(0.0, run))
     h = r.forced.harmonics
     return complex(np.ravel(h["ht_right/force"])[2]), complex(np.ravel(h["ht_right/hinge"])[0])
 
 
 def tsd():
-    from aerotsd.io.case import Case, load_case
-    from aerotsd.run import execute, prepare
+    from aerotsd.run import execute
 
-    case, base = load_case(HERE / "steady_ht_only_M090.yaml")
-    d = case.model_dump(exclude_none=True)
-    d["flow"].update(mach=0.5, alpha_deg=1.0)
-    for b in d["blocks"]:
-        for s in b["surfaces"]:
-            s["section"] = "flat plate"
-            s.pop("tip_section", None)
-    r = execute(prepare(Case.model_validate(d), base))
+    r = execute(_flat_plate_case(1.0))
     s = r.surface_loads["ht_right"]
     return r.steady.converged, s.force[2] / np.radians(1.0), -s.moment[1] / s.force[2]
 

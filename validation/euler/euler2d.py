@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import subprocess
 import sys
 import time
 from pathlib import Path
@@ -135,13 +134,7 @@ def main(argv=None) -> int:
     a = ap.parse_args(argv)
     cases = [CASE_BY_NAME[n] for n in a.cases] if a.cases else list(CASES)
     if a.background:
-        OUT.mkdir(parents=True, exist_ok=True)
-        args = [sys.executable, __file__, a.action, *a.cases, "--mesh", a.mesh]
-        with open(OUT / "driver.log", "a") as log:
-            p = subprocess.Popen(args, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
-        (OUT / "driver.pid").write_text(str(p.pid))
-        print(f"started pid {p.pid}; log {OUT / 'driver.log'}")
-        return 0
+        return foam.detach([sys.executable, __file__, a.action, *a.cases, "--mesh", a.mesh], OUT)
     log = lambda s: print(time.strftime("%H:%M:%S"), s, flush=True)  # noqa: E731
     if a.action == "run":
         run(cases, a.mesh, log)

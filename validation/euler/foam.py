@@ -567,3 +567,14 @@ def residual(case: Path, flow: FlowSpec, monitor=None) -> dict:
         out["monitor"] = [round(float(v), 5) for v in m[-1]]
         out["dmonitor"] = float(np.nan_to_num(np.max(ch), nan=np.inf))
     return out
+
+
+def detach(args: list, out: Path) -> int:
+    """Start ``args`` in its own session, logging to out/driver.log (appended) and its pid to
+    out/driver.pid, so a driver run outlives the shell that started it."""
+    out.mkdir(parents=True, exist_ok=True)
+    with open(out / "driver.log", "a") as log:
+        p = subprocess.Popen(args, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+    (out / "driver.pid").write_text(str(p.pid))
+    print(f"started pid {p.pid}; log {out / 'driver.log'}")
+    return 0

@@ -313,9 +313,8 @@ MESHES = {
     "medium": Mesh3DSpec(surface_level=6, feature_level=7, bands=((0.05, 6), (0.15, 5), (0.5, 4), (1.5, 3), (4.0, 2), (7.0, 1))),
     "fine": Mesh3DSpec(surface_level=7, feature_level=8, bands=((0.03, 7), (0.1, 6), (0.3, 5), (1.0, 4), (2.5, 3), (5.0, 2), (8.0, 1))),
 }
-RUNS = {"coarse": foam.RunSpec(min_iterations=4000, max_iterations=12000, chunk=500, write_every=250, dcp_tol=0.0, keep_times=3),
-        "medium": foam.RunSpec(min_iterations=4000, max_iterations=12000, chunk=500, write_every=250, dcp_tol=0.0, keep_times=3),
-        "fine": foam.RunSpec(min_iterations=4000, max_iterations=12000, chunk=500, write_every=250, dcp_tol=0.0, keep_times=3)}
+RUNS = {m: foam.RunSpec(min_iterations=4000, max_iterations=12000, chunk=500, write_every=250, dcp_tol=0.0, keep_times=3)
+        for m in ("coarse", "medium", "fine")}
 # a point of the flow region (not on a background cell face)
 LOCATION_IN_MESH = (-3.0137, 0.5123, 2.5311)
 
@@ -734,14 +733,8 @@ def main(argv=None) -> int:
     a = ap.parse_args(argv)
     keys = a.case or list(CASES)
     if a.background:
-        OUT.mkdir(parents=True, exist_ok=True)
-        args = [sys.executable, __file__, a.action, "--case", *keys, "--mesh", a.mesh, "--iterations", str(a.iterations),
-                "--procs", str(a.procs)]
-        with open(OUT / "driver.log", "a") as lg:
-            p = subprocess.Popen(args, stdout=lg, stderr=subprocess.STDOUT, start_new_session=True)
-        (OUT / "driver.pid").write_text(str(p.pid))
-        print(f"started pid {p.pid}; log {OUT / 'driver.log'}")
-        return 0
+        return foam.detach([sys.executable, __file__, a.action, "--case", *keys, "--mesh", a.mesh,
+                            "--iterations", str(a.iterations), "--procs", str(a.procs)], OUT)
     log = lambda s: print(time.strftime("%H:%M:%S"), s, flush=True)  # noqa: E731
     if a.action == "stl":
         _, _, blocks = load_tail(CASES[keys[0]])

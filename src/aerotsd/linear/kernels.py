@@ -43,6 +43,22 @@ def _trailing(px, py, ax, ay, sign):
 
 
 @nb.njit(cache=True, inline="always")
+def _box_ends(A, B, j, image):
+    """Ends (ax, ay, bx, by) of box j's doublet line, or of its mirror image in y = 0 (reversed)."""
+    if image == 0:
+        return A[j, 0], A[j, 1], B[j, 0], B[j, 1]
+    return B[j, 0], -B[j, 1], A[j, 0], -A[j, 1]
+
+
+@nb.njit(cache=True, inline="always")
+def _horseshoe(px, py, ax, ay, bx, by, beta):
+    """Steady horseshoe of unit strength in Prandtl-Glauert coordinates (x / beta, y)."""
+    return (_trailing(px / beta, py, ax / beta, ay, -1.0)
+            + _segment(px / beta, py, ax / beta, ay, bx / beta, by)
+            + _trailing(px / beta, py, bx / beta, by, 1.0))
+
+
+@nb.njit(cache=True, inline="always")
 def _i1_series(u1, k1, la, lc, eph):
     """I1(u1, k1) by the exponential fit: for u1 >= 0 e^{-i k1 u1} [F(u1) - i k1 sum a_n e^{-n c u1} /
     (n c + i k1)], F = 1 - u1 / sqrt(1 + u1^2); for u1 < 0 2 Re I1(0) - Re I1(-u1) + i Im I1(-u1)
@@ -111,15 +127,8 @@ def aic(P, A, B, dx, mach, om, gl_x, gl_w, la, lc, D):
         for j in range(n):
             acc = 0.0j
             for image in range(2):
-                if image == 0:
-                    ax, ay, bx, by = A[j, 0], A[j, 1], B[j, 0], B[j, 1]
-                else:
-                    ax, ay, bx, by = B[j, 0], -B[j, 1], A[j, 0], -A[j, 1]
-                # steady horseshoe of strength dx/2 in (x / beta, y)
-                w0 = (_trailing(px / beta, py, ax / beta, ay, -1.0)
-                      + _segment(px / beta, py, ax / beta, ay, bx / beta, by)
-                      + _trailing(px / beta, py, bx / beta, by, 1.0))
-                acc += 0.5 * dx[j] * w0
+                ax, ay, bx, by = _box_ends(A, B, j, image)
+                acc += 0.5 * dx[j] * _horseshoe(px, py, ax, ay, bx, by, beta)   # strength dx / 2
                 if om == 0.0:
                     continue
                 e = 0.5 * (by - ay)
@@ -182,14 +191,8 @@ def fit_geometry(P, A, B, dx, mach, lc, D0, G, R1, W):
         for j in range(n):
             acc = 0.0
             for image in range(2):
-                if image == 0:
-                    ax, ay, bx, by = A[j, 0], A[j, 1], B[j, 0], B[j, 1]
-                else:
-                    ax, ay, bx, by = B[j, 0], -B[j, 1], A[j, 0], -A[j, 1]
-                w0 = (_trailing(px / beta, py, ax / beta, ay, -1.0)
-                      + _segment(px / beta, py, ax / beta, ay, bx / beta, by)
-                      + _trailing(px / beta, py, bx / beta, by, 1.0))
-                acc += 0.5 * dx[j] * w0
+                ax, ay, bx, by = _box_ends(A, B, j, image)
+                acc += 0.5 * dx[j] * _horseshoe(px, py, ax, ay, bx, by, beta)   # strength dx / 2
                 e = 0.5 * (by - ay)
                 tl = (bx - ax) / (by - ay)
                 xb = px - 0.5 * (ax + bx)
