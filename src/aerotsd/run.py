@@ -218,7 +218,8 @@ def build_block(case: Case, spec: BlockSpec, c_ref: float, base_dir: Path | None
                         "surface (give a mapping instead of surfaces)")
     grid = build_sheared_grid(gspec, bp.x_le, bp.chord, bp.dx_le, bp.dchord, bp.y_hi - bp.y_lo,
                               span_faces=None if one else bp.span_faces(spec.grid.cluster_tip, clustered_unit),
-                              inboard=inboard, z_top=z_top, open_below=open_below)
+                              inboard=inboard, z_top=z_top, open_below=open_below,
+                              breaks=() if one else tuple(bp.edges[1:-1]))
     if empty:
         grid.surf[...] = 0
     origin = np.asarray(spec.origin, float) / c_ref

@@ -65,3 +65,34 @@ def test_uncovered_interface_face_is_far_field():
     da = far.solve_factored(0.2, sch).copy()
     db = itf.solve_factored(0.2, sch)
     assert np.abs(db - da).max() <= 1e-13 * np.abs(da).max()
+
+
+def test_index_526_works_panel_by_panel_across_a_planform_corner():
+    """A plane sheared one way on each side of v = 0 (a full-span swept wing's V): the rows' u map
+    has a corner between the rows at v = -0.5 and +0.5. A field smooth in (u, v) is not smooth in
+    the donor indices there, and 526 on the one index lattice loses its order next to the corner.
+    Panel by panel (each side's map continued across v = 0, the other side resampled on it along
+    its rows) the error near the corner falls to that of the smooth parts. Measured (of the
+    range): within a row of the corner 9.1e-4 -> 5.4e-5; farther out 6.2e-4 -> 5.3e-5 (the
+    corner spoils the lattice's derivative estimates a few rows away). Bounds: 1e-4 and a tenth
+    of the one-lattice error near the corner, and no corner effect (1.5 x the error elsewhere)."""
+    from aerotsd.multiblock.interface import PlaneTransfer
+
+    x = np.cumsum(np.r_[0.0, 0.12 * 1.05 ** np.arange(30)]) - 1.0        # stretched chordwise rows
+    v = np.arange(-6.5, 7.0, 1.0) * 0.25                                  # rows either side of v = 0
+    ud = x[:, None] + 1.0 * np.abs(v)[None, :]                             # 45 deg sweep each way
+    vd = np.broadcast_to(v[None, :], ud.shape)
+    ur, vr = np.meshgrid(np.linspace(0.3, 1.5, 25), np.linspace(-1.0, 1.0, 41), indexing="ij")
+    f = lambda u, w: np.sin(0.8 * u + 0.3) * np.cos(0.6 * w) + 0.3 * u * w   # noqa: E731
+    zd = f(ud, vd)
+    near = np.abs(vr) < 0.25
+    err = {}
+    for name, breaks in (("lattice", ()), ("panels", (0.0,))):
+        tr = PlaneTransfer.build(ud, vd, ur, vr, method="akima526", breaks=breaks)
+        assert tr.method == "akima526-index" and tr.mask.all()
+        e = np.abs(tr(zd) - f(ur, vr)) / np.ptp(zd)
+        err[name] = (e[near].max(), e[~near].max())
+        print(f"{name}: near the corner {err[name][0]:.1e}, elsewhere {err[name][1]:.1e}")
+    assert err["panels"][0] < 1e-4 and err["panels"][0] < 0.1 * err["lattice"][0]
+    assert err["panels"][0] < 1.5 * err["panels"][1]
+    assert err["panels"][1] < 1e-4

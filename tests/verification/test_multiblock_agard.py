@@ -21,7 +21,15 @@ x, 20 instead of 10 upward, half the lateral spacing) changes it by < 0.05 %; it
 interface height (0.39 / 0.65 / 1.27 root chords above the wing: +1.66 / +0.98 / +0.44 %), and
 the largest Cp difference is at the leading edge next to the root. Classical coefficients
 (G = H = 0) give +1.77 %: it is not the NASA Ames cross-flow term, which the vertical block
-applies along its own span axis (global z). The split changes the discretisation only through the interpolated ghost
+applies along its own span axis (global z). It is not the interpolation either: a transfer 7.5
+times more accurate on a smooth field (cubic along the sheared donor rows, then across them)
+gives the same +1.660 %, and 526 panel by panel +1.69 %. It comes with the upper grid not
+following the wing's shear: an unswept horizontal upper block gives +1.23 %, one swept 40 deg
++0.19 %, 46 deg (untapered) -0.33 %. The single block itself is 1 % below its refined value on
+this grid (CN 0.06427; 0.06485 with 48 x 24 cells, dz0 / 3, stretch 1.1), and the crossing on a
+grid refined twice stays +1.39 % above its own single block: a difference between the sheared
+and unsheared discretisations of the flow above the swept wing that this study has not yet
+located. The split changes the discretisation only through the interpolated ghost
 planes (cubic, O(h^3) in the donor spacing: about 0.1 % at these spacings) and the other grid
 above the plane; the interface plane is put on a face of the single block's grid so that the
 cells below it are the same. Coarse grids (16 x 8 wing cells) keep the default-suite runs short;

@@ -78,8 +78,10 @@ def shock(x: np.ndarray, cp: np.ndarray, cp_star: float, window: float = JUMP_WI
         return none
     for a in idx[::-1]:
         xs = x[a] + (cp_star - cp[a]) / (cp[a + 1] - cp[a]) * (x[a + 1] - x[a])
-        before = (x >= xs - window) & (x <= xs)
-        after = (x >= xs) & (x <= xs + window)
+        # the bracketing points always count (a coarse 3-D station cut can be sparser than the window)
+        k = np.arange(x.size)
+        before = ((x >= xs - window) & (x <= xs)) | (k == a)
+        after = ((x >= xs) & (x <= xs + window)) | (k == a + 1)
         jump = float(cp[after].max() - cp[before].min())
         if jump >= min_jump:
             return Shock(float(xs), jump, float(cp.min()))

@@ -96,6 +96,7 @@ class ShearedGrid:
     surf: np.ndarray = field(repr=False)  # [ni, nj] int8: OPEN, WING or WAKE
     shear_length: float = 1.0             # L_s: decay length of the shear outside the chord (xi units)
     j0: int = 0        # first span node on the surface (0: the root lies on the ymin face)
+    breaks: tuple = ()  # span faces where a'(y) or b'(y) jumps (junctions of planform panels)
 
     # derived in __post_init__
     def __post_init__(self):
@@ -193,7 +194,8 @@ def _blend_chord(y, s, c_s, dc_s, L, c_far=1.0):
 
 def build_sheared_grid(spec: GridSpec, x_le, chord, dx_le, dchord, semispan: float, *,
                        span_faces: np.ndarray | None = None, inboard: float = 0.0,
-                       z_top: float | None = None, open_below: bool = False) -> ShearedGrid:
+                       z_top: float | None = None, open_below: bool = False,
+                       breaks: tuple = ()) -> ShearedGrid:
     """Build a sheared grid around the lifting surfaces of one block.
 
     ``x_le, chord, dx_le, dchord`` are vectorised callables of y on the surface span, all in root
@@ -207,7 +209,8 @@ def build_sheared_grid(spec: GridSpec, x_le, chord, dx_le, dchord, semispan: flo
     to the root chord far outboard. ``z_top``: the zmax face at this height (an interface plane
     above the surface, root chords) instead of the symmetric far field ``spec.z_far``.
     ``open_below``: the block starts at its zmin face z = 0 (an interface plane below it) and
-    holds no surface (its mean-plane index is a placeholder).
+    holds no surface (its mean-plane index is a placeholder). ``breaks``: the span positions of
+    panel junctions (the mapping is not smooth there; kept for the interface transfers).
     """
     spec.check()
     if semispan <= 0:
@@ -283,4 +286,5 @@ def build_sheared_grid(spec: GridSpec, x_le, chord, dx_le, dchord, semispan: flo
         surf[i_te + 1 :, j0 : j0 + j_tip] = WAKE
     return ShearedGrid(xi_f=xi_f, y_f=y_f, z_f=z_f, a_f=a_f, b_f=b_f, da_f=da_f, db_f=db_f,
                        a_n=a_n, b_n=b_n, semispan=span, i_le=i_le, i_te=i_te, j_tip=j_tip, kc=kc,
-                       surf=surf, shear_length=spec.shear_length, j0=j0)
+                       surf=surf, shear_length=spec.shear_length, j0=j0,
+                       breaks=tuple(float(b) for b in breaks))

@@ -16,6 +16,14 @@ large, nor on Akima's extrapolation beyond the hull, which grows quadratically: 
 receiver in a donor cell the 526 weights stay bounded (max row sum of |W| reported as
 ``amplification``; about 1-2 where 526 is stable, against ~10 at the hull of a sheared plane).
 
+Panels. A sheared plane's index-to-position map has a corner between the two rows either side
+of a planform junction (the fuselage plate against a swept tail) or of a mirror plane: a field
+smooth in space is not smooth in the donor's indices there, and 526 on the one index lattice
+loses its order next to it (3.0e-4 against 1.8e-4 of the range on the tail's plane, 1.6 against
+2.7 in observed order). So 526 works panel by panel: each panel's map is continued across its
+ends, the neighbour's values are resampled onto the continued rows along their own rows, and
+the receivers in the panel's span range are interpolated on that regular lattice.
+
 Mirror symmetry. On a structured plane many neighbour distances and circumcircle tests tie, and
 526's tie-breaks (nearest points, the diagonal of each cell) are not mirror symmetric, so a
 symmetric field came back asymmetric by the interpolation error. When both planes and the
@@ -147,7 +155,9 @@ class PlaneTransfer:
 
     @classmethod
     def build(cls, ud, vd, ur, vr, method: str = "auto", ncp: int = 4, margin: int = 1,
-              mask: np.ndarray | None = None) -> "PlaneTransfer":
+              mask: np.ndarray | None = None, breaks=()) -> "PlaneTransfer":
+        """``breaks``: v positions between donor rows where the rows' u map has a corner (panel
+        junctions, mirror planes); 526 in index coordinates then works panel by panel."""
         ud, vd, ur, vr = (np.asarray(a, float) for a in (ud, vd, ur, vr))
         mask = coverage(ud, vd, ur, vr, margin) if mask is None else np.asarray(mask, bool)
         tensor = _is_tensor(ud, vd)
@@ -164,22 +174,10 @@ class PlaneTransfer:
         elif method == "akima526":
             index = _rows_in_v(vd)
             if index:   # 526 in the donor's index coordinates (see the module docstring)
-                I, J = np.meshgrid(np.arange(ud.shape[0], dtype=float), np.arange(ud.shape[1], dtype=float),
-                                   indexing="ij")
-                iq, jq = smooth_index_coordinates(ud, vd, uq, vq)
-                su, sv, tu, tv = I, J, iq, jq
+                w = _index_526(ud, vd, uq, vq, ncp, breaks)
             else:
-                su, sv, tu, tv = ud, vd, uq, vq
-            # donor nodes near the covered receivers only (the triangulation's cost grows fast)
-            keep = np.ones(ud.shape, bool)
-            if tu.size:
-                pad_u = 3.0 * (1.0 if index else max(np.max(np.abs(np.diff(ud, axis=0))), 1e-12))
-                pad_v = 3.0 * (1.0 if index else max(np.max(np.abs(np.diff(vd, axis=1))), 1e-12))
-                keep = ((su >= tu.min() - pad_u) & (su <= tu.max() + pad_u)
-                        & (sv >= tv.min() - pad_v) & (sv <= tv.max() + pad_v))
-            w = Akima526Operator(su[keep], sv[keep], tu, tv, ncp=ncp).matrix.tocoo()
-            cols = np.flatnonzero(keep.ravel())[w.col]
-            w = sp.csr_matrix((w.data, (w.row, cols)), shape=(uq.size, ud.size))
+                w = _scattered_526(ud, vd, uq, vq, ncp, pad_u=3.0 * max(np.max(np.abs(np.diff(ud, axis=0))), 1e-12),
+                                   pad_v=3.0 * max(np.max(np.abs(np.diff(vd, axis=1))), 1e-12))
             for axis in (0, 1):
                 perms = _mirror_permutations(ud, vd, ur, vr, mask, axis)
                 if perms is not None:           # impose the planes' mirror symmetry (docstring)
@@ -211,6 +209,101 @@ class PlaneTransfer:
         else:
             out[self.mask] = self.operator(z.ravel())
         return out
+
+
+def _scattered_526(su, sv, tu, tv, ncp: int, pad_u: float, pad_v: float) -> sp.csr_matrix:
+    """526 matrix [m, n1 * n2] from the donor nodes (su, sv)[n1, n2] to the points (tu, tv), using
+    only the donor nodes within (pad_u, pad_v) of the points' box (the triangulation's cost grows fast)."""
+    keep = np.ones(su.shape, bool)
+    if tu.size:
+        keep = ((su >= tu.min() - pad_u) & (su <= tu.max() + pad_u)
+                & (sv >= tv.min() - pad_v) & (sv <= tv.max() + pad_v))
+    w = Akima526Operator(su[keep], sv[keep], tu, tv, ncp=ncp).matrix.tocoo()
+    cols = np.flatnonzero(keep.ravel())[w.col]
+    return sp.csr_matrix((w.data, (w.row, cols)), shape=(tu.size, su.size))
+
+
+def _lagrange(nodes: np.ndarray, q: float) -> np.ndarray:
+    """Weights of the polynomial through ``nodes`` evaluated at q."""
+    w = np.ones(nodes.size)
+    for a in range(nodes.size):
+        for b in range(nodes.size):
+            if a != b:
+                w[a] *= (q - nodes[b]) / (nodes[a] - nodes[b])
+    return w
+
+
+def _panels(v: np.ndarray, breaks) -> list:
+    """(first row, end row, v_lo, v_hi) of each run of rows between the break positions."""
+    cuts = sorted(float(b) for b in breaks if v[0] < b < v[-1])
+    edges = [0] + [int(np.searchsorted(v, b)) for b in cuts] + [v.size]
+    bounds = [-np.inf] + cuts + [np.inf]
+    return [(a, b, lo, hi) for a, b, lo, hi in zip(edges[:-1], edges[1:], bounds[:-1], bounds[1:]) if b > a]
+
+
+_EXT = 4    # rows continued beyond a panel's end (the 526 stencil and the receivers' padding)
+
+
+def _continued_panel(ud: np.ndarray, v: np.ndarray, r0: int, r1: int, lo: int, hi: int):
+    """The panel of rows r0..r1-1 continued smoothly over rows lo..hi-1: node positions U[n1, hi - lo]
+    (outside rows from the cubic in v through the panel's end rows) and the matrix R that samples
+    donor values at them (identity inside; outside, the cubic along each actual row in u)."""
+    n1, n2 = ud.shape
+    U = ud[:, lo:hi].copy()
+    rows, cols, vals = [], [], []
+    for j in range(lo, hi):
+        jj = j - lo
+        if r0 <= j < r1:
+            rows.append(np.arange(n1) * (hi - lo) + jj)
+            cols.append(np.arange(n1) * n2 + j)
+            vals.append(np.ones(n1))
+            continue
+        ends = np.arange(r0, min(r0 + 4, r1)) if j < r0 else np.arange(max(r1 - 4, r0), r1)
+        U[:, jj] = ud[:, ends] @ _lagrange(v[ends], v[j])
+        row = ud[:, j]
+        for i in range(n1):
+            s = int(np.clip(np.searchsorted(row, U[i, jj]) - 2, 0, n1 - 4))
+            rows.append(np.full(4, i * (hi - lo) + jj))
+            cols.append((s + np.arange(4)) * n2 + j)
+            vals.append(_lagrange(row[s:s + 4], U[i, jj]))
+    R = sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+                      shape=(n1 * (hi - lo), n1 * n2))
+    return U, R
+
+
+def _index_526(ud, vd, uq, vq, ncp: int, breaks=()) -> sp.csr_matrix:
+    """526 in the donor's index coordinates, panel by panel.
+
+    The index-to-position map of a sheared plane has a corner between the two rows either side
+    of a panel junction (or a mirror plane): a field smooth in (u, v) is not smooth in the
+    indices there, and 526's cubic-order estimates lose their order. Each panel's map is
+    therefore continued smoothly across its ends (the cubic through its end rows), the
+    neighbour's values are sampled on the continued rows by the cubic along their own rows,
+    and 526 interpolates on that regular lattice the receivers lying in the panel's v range.
+    Without breaks this is 526 on the donor's own index lattice.
+    """
+    n1, n2 = ud.shape
+    v = vd[0]
+    out = sp.csr_matrix((uq.size, ud.size))
+    parts = []
+    for r0, r1, v_lo, v_hi in _panels(v, breaks):
+        sel = np.flatnonzero((vq >= v_lo) & (vq < v_hi))
+        if sel.size == 0:
+            continue
+        lo, hi = max(r0 - _EXT, 0), min(r1 + _EXT, n2)
+        if (r0, r1) == (0, n2):
+            U, R = ud, sp.identity(ud.size, format="csr")
+        else:
+            U, R = _continued_panel(ud, v, r0, r1, lo, hi)
+        vw = np.broadcast_to(v[lo:hi][None, :], U.shape) if (r0, r1) != (0, n2) else vd
+        iq, jq = smooth_index_coordinates(U, vw, uq[sel], vq[sel])
+        I, J = np.meshgrid(np.arange(U.shape[0], dtype=float), np.arange(U.shape[1], dtype=float), indexing="ij")
+        w = _scattered_526(I, J, iq, jq, ncp, pad_u=3.0, pad_v=3.0) @ R
+        w = w.tocoo()
+        parts.append(sp.csr_matrix((w.data, (sel[w.row], w.col)), shape=out.shape))
+    for p in parts:
+        out = out + p
+    return out.tocsr()
 
 
 class _Linear:
@@ -376,10 +469,22 @@ class Interface:
         ur, vr = plane_r[..., inplane[0]], plane_r[..., inplane[1]]
         ud, vd = plane_d[..., inplane[0]], plane_d[..., inplane[1]]
         self.points = (ur, vr)
-        self.transfer = PlaneTransfer.build(ud, vd, ur, vr, method=method, ncp=ncp, margin=margin)
+        self.transfer = PlaneTransfer.build(ud, vd, ur, vr, method=method, ncp=ncp, margin=margin,
+                                            breaks=self._breaks(inplane[1]))
         if not self.transfer.mask.any():
             raise InterfaceError(f"{where}: no ghost-plane point lies inside the donor's node plane "
                                  "(the blocks do not overlap on the interface)")
+
+    def _breaks(self, v_axis: int) -> tuple:
+        """Global v positions where the donor plane's rows change panel: the planform junctions of
+        a z face's span rows and the mirror faces whose images extend the plane (``_extend``)."""
+        out = []
+        if AXIS_OF_FACE[self.donor_face][0] == 2:
+            for yb in getattr(self.donor.grid, "breaks", ()):
+                p = to_global(self.donor.orientation, np.array([0.0, yb, 0.0])) + np.asarray(self.donor.origin, float)
+                out.append(float(p[v_axis]))
+        out += [f for pos, hi, sign, k, f in self._mirrors if pos == 1 and k == v_axis]
+        return tuple(sorted(out))
 
     @property
     def method(self) -> str:
