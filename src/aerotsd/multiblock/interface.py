@@ -310,7 +310,8 @@ class _Linear:
     """A transfer that is one sparse matrix on the donor plane's values (526)."""
 
     def __init__(self, matrix):
-        self.matrix = matrix
+        self.matrix = sp.csr_matrix(matrix)
+        self.matrix.sort_indices()
 
     def __call__(self, z):
         return self.matrix @ z
