@@ -224,3 +224,4 @@ def test_526_with_smooth_index_coordinates_on_the_tail(grids):
         e = {k: np.abs(op(zd.ravel()) - exact).max() / np.ptp(zd) for k, op in ops.items()}
         print(f"526, L = {L}: cubic inverse {e['cubic']:.2e}, bilinear {e['bilinear']:.2e}")
         assert e["cubic"] <= tol and e["cubic"] < 0.2 * e["bilinear"]
+

@@ -226,3 +226,69 @@ def aeroelastic_response(solver, bc: SurfaceCondition, modes: SplinedModes, mode
             log(f"  step {step:5d}  t {marcher.t:.4f} s  q {np.array2string(x[:n], precision=3)}  inner {m + 1}")
     h.wall_time = _time.perf_counter() - t0
     return h
+
+
+@dataclass
+class ModalHarmonics:
+    """First harmonics of the generalised forces for a prescribed harmonic motion of one mode."""
+
+    mode: int                    # the moving mode (0-based)
+    k: float                     # reduced frequency omega b / U
+    frequency_hz: float
+    A: np.ndarray                # [n_modes] complex: Q_hat / (q_inf q_hat) (Q = q_inf A q; aero_matrix's units)
+    Q: np.ndarray                # [n_steps, n_modes] generalised forces (N m per unit q)
+    q: np.ndarray                # [n_steps] the prescribed coordinate
+    t: np.ndarray                # [n_steps] s
+    inner: np.ndarray            # [n_steps] internal iterations used
+
+
+def forced_modal_harmonics(solver, bc, modes, *, mode: int, k: float, b_ref: float, velocity: float,
+                           density: float, c_ref: float, amplitude: float, steps_per_cycle: int = 64,
+                           cycles: int = 3, time_order: int = 2, max_inner: int = 8, inner_tol: float = 1e-3,
+                           pseudo_levels: int = 6, s_top: float = 10.0) -> ModalHarmonics:
+    """March the flow from the solver's current (steady) state with mode ``mode`` prescribed,
+    q(t) = amplitude sin(omega t), omega = k U / b_ref, the others held at zero, and return the
+    generalised aerodynamic forces' first harmonics over the last cycle: column ``mode`` of the
+    matrix A(k) of Q = q_inf A(k) q, the transfer the doublet lattice's ``aero_matrix`` gives
+    (seed eq. 5 for the forces; the same internal iterations as :func:`aeroelastic_response`).
+
+    ``amplitude`` in units of q (small: the motion is linear); lengths in m, as the modes.
+    """
+    n = modes.n_modes if hasattr(modes, "n_modes") else len(block_gafs(modes)[0])
+    if not 0 <= mode < n:
+        raise ValueError(f"mode: must be in 0..{n - 1}, got {mode}")
+    U = float(velocity)
+    q_inf = 0.5 * density * U * U
+    om = k * U / b_ref
+    dt_s = 2.0 * np.pi / om / steps_per_cycle
+    dt = dt_s * U / c_ref
+    sch = TIME_SCHEMES[time_order]
+    solver.reset_history()
+    n_steps = steps_per_cycle * cycles
+    ts, Qs, qs, inner = [], [], [], []
+    for step in range(n_steps):
+        t = (step + 1) * dt_s
+        q = np.zeros(n)
+        qd = np.zeros(n)
+        q[mode] = amplitude * np.sin(om * t)
+        qd[mode] = amplitude * om * np.cos(om * t)
+        solver.begin_step()
+        solver.set_surface_bc(*bc.evaluate(q, qd * c_ref / U))
+        r0 = None
+        for m in range(max_inner):
+            info = solver.iterate(dt, sch, tau=pseudo_tau(solver, m, pseudo_levels, s_top))
+            r0 = info.rms if r0 is None else r0
+            if m > 0 and info.rms <= inner_tol * r0:
+                break
+        Q, _ = configuration_forces(solver, modes, q_inf, dt, sch)
+        ts.append(t)
+        Qs.append(Q)
+        qs.append(q[mode])
+        inner.append(m + 1)
+    t, Qa, qa = np.array(ts), np.array(Qs), np.array(qs)
+    last = slice(n_steps - steps_per_cycle, n_steps)
+    e = np.exp(-1j * om * t[last])
+    Q_hat = (Qa[last] * e[:, None]).mean(axis=0)
+    q_hat = (qa[last] * e).mean()
+    return ModalHarmonics(mode=mode, k=k, frequency_hz=om / (2 * np.pi), A=Q_hat / (q_inf * q_hat), Q=Qa, q=qa,
+                          t=t, inner=np.array(inner))
