@@ -52,7 +52,7 @@ def matrices(tmp_path_factory):
                                    density=1.0, c_ref=prob.c_ref, amplitude=1e-3 * prob.c_ref / peak,
                                    steps_per_cycle=32, cycles=2)
         A_tsd[:, s] = h.A
-        assert h.inner.max() <= 8 and np.all(np.isfinite(h.Q))
+        assert h.inner.max() <= 8 and np.all(np.isfinite(h.A))
     lattice, boxes, _ = build_lattice(case, base, model)
     return A_tsd, aero_matrix(lattice, boxes, MACH, K, b)
 

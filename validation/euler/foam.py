@@ -398,9 +398,10 @@ def map_fields(source: Path, target: Path, env: dict | None = None) -> None:
                         "-sourceTime", "latestTime"], stdout=out, stderr=subprocess.STDOUT, env=env, check=True)
 
 
-def set_end_time(case: Path, end: int) -> None:
+def set_control(case: Path, key: str, value) -> None:
+    """Set one entry of system/controlDict (endTime, writeInterval, ...)."""
     cd = case / "system" / "controlDict"
-    cd.write_text(re.sub(r"^endTime\s+\S+;", f"endTime         {end};", cd.read_text(), flags=re.M))
+    cd.write_text(re.sub(rf"^{key}\s+\S+;", f"{key:<15} {value};", cd.read_text(), flags=re.M))
 
 
 def write_decompose_dict(case: Path, procs: int, split: tuple = (1, 2, 1)) -> None:
@@ -444,7 +445,7 @@ def run_solver(case: Path, flow: FlowSpec, run: RunSpec, env: dict | None = None
         done = r["dcp_wall_max"] < run.dcp_tol or r["dmonitor"] < run.monitor_tol
         if start >= run.max_iterations or (done and start >= run.min_iterations):
             return r
-        set_end_time(case, min(start + run.chunk, run.max_iterations))
+        set_control(case, "endTime", min(start + run.chunk, run.max_iterations))
         t0 = time.time()
         cmd = ["nice", "-n", "10", "rhoCentralFoam", "-case", str(case)]
         if procs > 1:

@@ -531,11 +531,6 @@ def station_monitor(case_path: Path, blocks: dict, mach: float):
     return f
 
 
-def set_write_interval(case: Path, every: int) -> None:
-    cd = case / "system" / "controlDict"
-    cd.write_text(re.sub(r"^writeInterval\s+\S+;", f"writeInterval   {every};", cd.read_text(), flags=re.M))
-
-
 def run(keys, mesh: str, log=print, procs: int = 1) -> None:
     """Each case to convergence, one after the other; ``procs`` > 1 runs decomposed with mpirun
     (foam.run_solver), the decomposition kept between sittings."""
@@ -544,7 +539,7 @@ def run(keys, mesh: str, log=print, procs: int = 1) -> None:
         d = setup(key, mesh, log)
         case, _, blocks = load_tail(CASES[key])
         log(f"{d.name}: from iteration {int(foam.written_times(d)[-1])}, {procs} process(es)")
-        set_write_interval(d, RUNS[mesh].write_every)      # a feasibility run may have changed it
+        foam.set_control(d, "writeInterval", RUNS[mesh].write_every)      # a feasibility run may have changed it
         cores = json.loads((d / "cores.json").read_text()) if (d / "cores.json").exists() else []
         (d / "cores.json").write_text(json.dumps(sorted(set(cores) | {procs})))
         r = foam.run_solver(d, flow_of(case), RUNS[mesh], env, log, station_monitor(d, blocks, case.flow.mach),
@@ -710,7 +705,7 @@ def feasibility(mesh: str, iterations: int, key: str = "M090", log=print) -> dic
     d = setup(key, mesh, log)
     case, _, blocks = load_tail(CASES[key])
     spec = foam.RunSpec(max_iterations=iterations, chunk=iterations, write_every=max(1, iterations // 2), dcp_tol=0.0)
-    set_write_interval(d, spec.write_every)
+    foam.set_control(d, "writeInterval", spec.write_every)
     foam.run_solver(d, flow_of(case), spec, log=log)
     spi, n = seconds_per_iteration(d / "log.solver")
     st = json.loads((d / "mesh.json").read_text())

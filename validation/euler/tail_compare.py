@@ -37,10 +37,7 @@ ROOT = HERE.parents[1]
 sys.path.insert(0, str(HERE))
 
 from compare import cp_star_isentropic, cp_star_tsd, shock  # noqa: E402
-
-REFERENCE = HERE / "reference" / "tail"
-CASES = {0.90: ROOT / "examples" / "tail" / "steady_M090.yaml", 0.95: ROOT / "examples" / "tail" / "steady_M095.yaml"}
-STATIONS = {"ht_left": (0.05, 0.32, 0.57, 0.83), "ht_right": (0.05, 0.32, 0.57, 0.83), "fin": (0.10, 0.35, 0.61, 0.89)}
+from tail3d import CASES, REFERENCE, STATIONS  # noqa: E402   (the driver's cases and stations)
 SIDES = ("upper", "lower")      # block frame: +z_b and -z_b (the fin's upper side is y < 0)
 
 
@@ -75,7 +72,7 @@ def run_tsd(mach: float):
     from aerotsd.io.case import load_case
     from aerotsd.run import execute, prepare
 
-    case, base = load_case(CASES[mach])
+    case, base = load_case(CASES[f"M{round(100 * mach):03d}"])
     t0 = time.time()
     res = execute(prepare(case, base))
     return res, time.time() - t0

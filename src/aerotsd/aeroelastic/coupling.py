@@ -31,7 +31,7 @@ from ..structure.errors import ModalDataError
 from ..tsd.boundary import Shape, SurfaceCondition
 from ..tsd.coefficients import TIME_SCHEMES
 from ..tsd.loads import compute_loads
-from ..tsd.march import pseudo_tau
+from ..tsd.march import ForcedHistory, SinusoidalMotion, pseudo_tau, run_forced
 from .integrator import ModalStateSpace, StructuralTimeMarcher, make_integrator
 
 _G = 1.0 / np.sqrt(3.0)   # 2-point Gauss abscissae on [-1, 1], weights 1
@@ -236,10 +236,12 @@ class ModalHarmonics:
     k: float                     # reduced frequency omega b / U
     frequency_hz: float
     A: np.ndarray                # [n_modes] complex: Q_hat / (q_inf q_hat) (Q = q_inf A q; aero_matrix's units)
-    Q: np.ndarray                # [n_steps, n_modes] generalised forces (N m per unit q)
-    q: np.ndarray                # [n_steps] the prescribed coordinate
-    t: np.ndarray                # [n_steps] s
-    inner: np.ndarray            # [n_steps] internal iterations used
+    history: ForcedHistory       # the forced run (flow time in c_r / U)
+
+    @property
+    def inner(self) -> np.ndarray:
+        """Internal iterations used in each step."""
+        return np.asarray(self.history.inner)
 
 
 def forced_modal_harmonics(solver, bc, modes, *, mode: int, k: float, b_ref: float, velocity: float,
@@ -247,48 +249,27 @@ def forced_modal_harmonics(solver, bc, modes, *, mode: int, k: float, b_ref: flo
                            cycles: int = 3, time_order: int = 2, max_inner: int = 8, inner_tol: float = 1e-3,
                            pseudo_levels: int = 6, s_top: float = 10.0) -> ModalHarmonics:
     """March the flow from the solver's current (steady) state with mode ``mode`` prescribed,
-    q(t) = amplitude sin(omega t), omega = k U / b_ref, the others held at zero, and return the
-    generalised aerodynamic forces' first harmonics over the last cycle: column ``mode`` of the
-    matrix A(k) of Q = q_inf A(k) q, the transfer the doublet lattice's ``aero_matrix`` gives
-    (seed eq. 5 for the forces; the same internal iterations as :func:`aeroelastic_response`).
+    q(t) = amplitude sin(omega t), omega = k U / b_ref, the others held at zero (``run_forced``),
+    and return the generalised aerodynamic forces' first harmonics over the last cycle: column
+    ``mode`` of the matrix A(k) of Q = q_inf A(k) q, the transfer the doublet lattice's
+    ``aero_matrix`` gives (seed eq. 5 for the forces).
 
     ``amplitude`` in units of q (small: the motion is linear); lengths in m, as the modes.
     """
-    n = modes.n_modes if hasattr(modes, "n_modes") else len(block_gafs(modes)[0])
+    n = block_gafs(modes)[0].shape[0]
     if not 0 <= mode < n:
         raise ValueError(f"mode: must be in 0..{n - 1}, got {mode}")
-    U = float(velocity)
-    q_inf = 0.5 * density * U * U
-    om = k * U / b_ref
-    dt_s = 2.0 * np.pi / om / steps_per_cycle
-    dt = dt_s * U / c_ref
-    sch = TIME_SCHEMES[time_order]
-    solver.reset_history()
-    n_steps = steps_per_cycle * cycles
-    ts, Qs, qs, inner = [], [], [], []
-    for step in range(n_steps):
-        t = (step + 1) * dt_s
-        q = np.zeros(n)
-        qd = np.zeros(n)
-        q[mode] = amplitude * np.sin(om * t)
-        qd[mode] = amplitude * om * np.cos(om * t)
-        solver.begin_step()
-        solver.set_surface_bc(*bc.evaluate(q, qd * c_ref / U))
-        r0 = None
-        for m in range(max_inner):
-            info = solver.iterate(dt, sch, tau=pseudo_tau(solver, m, pseudo_levels, s_top))
-            r0 = info.rms if r0 is None else r0
-            if m > 0 and info.rms <= inner_tol * r0:
-                break
-        Q, _ = configuration_forces(solver, modes, q_inf, dt, sch)
-        ts.append(t)
-        Qs.append(Q)
-        qs.append(q[mode])
-        inner.append(m + 1)
-    t, Qa, qa = np.array(ts), np.array(Qs), np.array(qs)
-    last = slice(n_steps - steps_per_cycle, n_steps)
-    e = np.exp(-1j * om * t[last])
-    Q_hat = (Qa[last] * e[:, None]).mean(axis=0)
-    q_hat = (qa[last] * e).mean()
-    return ModalHarmonics(mode=mode, k=k, frequency_hz=om / (2 * np.pi), A=Q_hat / (q_inf * q_hat), Q=Qa, q=qa,
-                          t=t, inner=np.array(inner))
+    q_inf = 0.5 * density * velocity * velocity
+    a = np.zeros(n)
+    a[mode] = amplitude
+    motion = SinusoidalMotion(omega=k * c_ref / b_ref, amplitude=a, mean=np.zeros(n))   # flow time c_r / U
+
+    def record(s, dt, sch):
+        Q, loads = configuration_forces(s, modes, q_inf, dt, sch)
+        return loads[0].CL, loads[0].CM, dict(Q=Q)
+
+    h = run_forced(solver, bc, motion, steps_per_cycle=steps_per_cycle, n_cycles=cycles, time_order=time_order,
+                   max_inner=max_inner, inner_tol=inner_tol, pseudo_levels=pseudo_levels, s_top=s_top,
+                   record=record)
+    return ModalHarmonics(mode=mode, k=k, frequency_hz=k * velocity / b_ref / (2.0 * np.pi),
+                          A=h.harmonics["Q"] / q_inf, history=h)

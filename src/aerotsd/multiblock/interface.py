@@ -282,28 +282,25 @@ def _index_526(ud, vd, uq, vq, ncp: int, breaks=()) -> sp.csr_matrix:
     and 526 interpolates on that regular lattice the receivers lying in the panel's v range.
     Without breaks this is 526 on the donor's own index lattice.
     """
-    n1, n2 = ud.shape
+    n2 = ud.shape[1]
     v = vd[0]
-    out = sp.csr_matrix((uq.size, ud.size))
-    parts = []
+    rows, cols, vals = [], [], []
     for r0, r1, v_lo, v_hi in _panels(v, breaks):
         sel = np.flatnonzero((vq >= v_lo) & (vq < v_hi))
         if sel.size == 0:
             continue
         lo, hi = max(r0 - _EXT, 0), min(r1 + _EXT, n2)
-        if (r0, r1) == (0, n2):
-            U, R = ud, sp.identity(ud.size, format="csr")
-        else:
-            U, R = _continued_panel(ud, v, r0, r1, lo, hi)
-        vw = np.broadcast_to(v[lo:hi][None, :], U.shape) if (r0, r1) != (0, n2) else vd
-        iq, jq = smooth_index_coordinates(U, vw, uq[sel], vq[sel])
+        U, R = _continued_panel(ud, v, r0, r1, lo, hi)
+        iq, jq = smooth_index_coordinates(U, np.broadcast_to(v[lo:hi], U.shape), uq[sel], vq[sel])
         I, J = np.meshgrid(np.arange(U.shape[0], dtype=float), np.arange(U.shape[1], dtype=float), indexing="ij")
-        w = _scattered_526(I, J, iq, jq, ncp, pad_u=3.0, pad_v=3.0) @ R
-        w = w.tocoo()
-        parts.append(sp.csr_matrix((w.data, (sel[w.row], w.col)), shape=out.shape))
-    for p in parts:
-        out = out + p
-    return out.tocsr()
+        w = (_scattered_526(I, J, iq, jq, ncp, pad_u=3.0, pad_v=3.0) @ R).tocoo()
+        rows.append(sel[w.row])
+        cols.append(w.col)
+        vals.append(w.data)
+    if not rows:
+        return sp.csr_matrix((uq.size, ud.size))
+    return sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+                         shape=(uq.size, ud.size))
 
 
 class _Linear:

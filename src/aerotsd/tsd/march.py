@@ -310,8 +310,9 @@ def run_forced(solver: BlockSolver, bc: SurfaceCondition, motion, *, steps_per_c
 
     Sinusoidal: ``steps_per_cycle`` x ``n_cycles`` steps; the first harmonics (complex,
     e^{i omega t} convention) of CL, CM, section cl, cm and the surface Cp over the last
-    ``n_harmonic_cycles`` cycles are divided by the first harmonic of the first shape's
-    coordinate: transfer functions per unit motion (per radian for pitch).
+    ``n_harmonic_cycles`` cycles are divided by the first harmonic of the coordinate with the
+    largest amplitude (the first of equal ones): transfer functions per unit motion (per radian
+    for pitch).
     Step: ``n_steps`` steps of ``dt`` (c_r/U); histories only.
     Internal iterations (dual time): the implicit operator gets a pseudo-time term 1/(J tau) with
     s = J tau cycled geometrically from (dz_min/2)^2 to ``s_top`` over ``pseudo_levels``
@@ -368,7 +369,7 @@ def run_forced(solver: BlockSolver, bc: SurfaceCondition, motion, *, steps_per_c
             log(f"  step {n:5d}  t {t:8.3f}  CL {CL:+.5f}  inner {m + 1}")
     if acc is not None:
         res = acc.result()
-        q1 = res.pop("q")[0]
+        q1 = res.pop("q")[int(np.argmax(np.abs(motion.amplitude)))]
         h.harmonics = {k: v / q1 for k, v in res.items()}
         h.harmonics["q1"] = q1
     h.wall_time = _time.perf_counter() - t0
