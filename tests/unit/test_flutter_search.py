@@ -12,7 +12,7 @@ from aerotsd.flutter.boundary import CSV_COLUMNS, read_boundary_csv, write_bound
 from aerotsd.flutter.identify import IdentifiedMode
 from aerotsd.flutter.search import (DampingSample, FlutterPoint, FlutterSearchError, _tracked_root,
                                     find_zero_crossing, flutter_speed_index, frequency_ratio, identify_coupled_modes,
-                                    load_experiment)
+                                    load_experiment, split_unloaded)
 
 V0 = 331.7
 AGARD_TABLE = "data:agard445/flutter_experiment.csv"
@@ -330,6 +330,72 @@ def test_diverged_response_leaves_out_the_blow_up():
     assert abs(min(m.damping_ratio for m in modes) + 0.15) > 0.05
 
 
+class _UnloadedModeProblem(_DivergingProblem):
+    """A response of two modes: a 9.6 Hz one exactly at the in-vacuo mode 1 with the damping
+    ``zeta_u`` (a mode the air does not load) and a 20.5 Hz one, damping +0.004, that the air has
+    moved away from every in-vacuo frequency."""
+
+    def __init__(self, zeta_u, tol):
+        import dataclasses
+
+        super().__init__(0.0, 10**9)
+        self.zeta_u = zeta_u
+        self.settings = dataclasses.replace(self.settings, unloaded_tol=tol)
+
+    def response(self, velocity, log=None, history=None, **kw):
+        _, dt_s, n = self.time_step(velocity)
+        for k in range(n):
+            t = (k + 1) * dt_s
+            a = _damped(9.6, self.zeta_u, t)
+            b = _damped(20.5, 0.004, t)
+            history.t.append(t)
+            history.q.append(np.array([a + 0.5 * b, 0.2 * a - b]))
+        return history
+
+
+def _damped(f, z, t):
+    w = 2 * math.pi * f
+    return math.exp(-z * w * t) * math.sin(w * math.sqrt(1 - z * z) * t)
+
+
+def test_split_unloaded_within_tolerance_of_an_in_vacuo_mode():
+    # passed over: within 2.5e-3 of an in-vacuo mode in relative frequency AND in damping ratio;
+    # kept: the same frequency with damping moved by 3e-3, or zero damping 0.5 % off in frequency
+    # (a flutter mode at its crossing)
+    f0, z0 = [10.2186, 22.2852, 27.3953], [0.0, 0.0, 0.01]
+    modes = (_mode(10.22, 8e-5), _mode(22.2852, 3e-3), _mode(22.40, 0.0), _mode(27.35, 0.0102), _mode(24.2, 0.0047))
+    loaded, unloaded = split_unloaded(modes, f0, z0, 2.5e-3)
+    assert [m.frequency_hz for m in unloaded] == [10.22, 27.35]
+    assert [m.frequency_hz for m in loaded] == [22.2852, 22.40, 24.2]
+    assert split_unloaded(modes, f0, z0, 0.0) == (modes, ())
+
+
+@pytest.mark.parametrize("zeta_u", [-2e-4, 1e-4])
+def test_response_passes_over_the_unloaded_mode(zeta_u):
+    # the least damped identified mode is the unloaded 9.6 Hz one, at zero damping +- noise: with
+    # the default tolerance the critical mode is the loaded 20.5 Hz one (+0.004 to 1e-6,
+    # noise-free), the other kept in ``unloaded``; with the test off the search would see the
+    # unloaded mode's sign
+    from aerotsd.flutter.search import response_damping
+
+    smp = response_damping(_UnloadedModeProblem(zeta_u, 2.5e-3), 250.0)
+    assert smp.frequency_hz == pytest.approx(20.5, rel=1e-6)
+    assert smp.damping_ratio == pytest.approx(0.004, abs=1e-6)
+    assert len(smp.unloaded) == 1 and smp.unloaded[0].frequency_hz == pytest.approx(9.6, rel=1e-6)
+    off = response_damping(_UnloadedModeProblem(zeta_u, 0.0), 250.0)
+    assert off.frequency_hz == pytest.approx(9.6, rel=1e-6) and off.damping_ratio == pytest.approx(zeta_u, abs=1e-6)
+
+
+def test_tracked_root_finds_the_mode_passed_over_when_stable():
+    # a mode passed over as unloaded at 300 m/s (zeta 0.001 at its in-vacuo frequency) goes
+    # unstable at 330 m/s: the root interpolates that mode, 0.001 -> -0.002 gives 310 m/s
+    s1 = DampingSample(300.0, 0.03, 31.0, modes=(_mode(31.0, 0.03),), unloaded=(_mode(13.68, 0.001),))
+    s2 = DampingSample(330.0, -0.002, 13.9, modes=(_mode(13.9, -0.002), _mode(31.0, 0.03)))
+    v, f = _tracked_root([s1, s2])
+    assert v == pytest.approx(310.0, rel=1e-12)
+    assert f == pytest.approx(13.68 + (0.22 / 3.0), rel=1e-12)
+
+
 # ---- results files and checkpoints ------------------------------------------------------------
 
 def _sample(v, z, f, n=5, **kw):
@@ -351,7 +417,7 @@ def test_flutter_h5_round_trip(tmp_path):
     from aerotsd.flutter.boundary import write_flutter_h5
     from aerotsd.flutter.store import read_flutter_h5
 
-    s1 = _sample(300.0, 0.01, 13.1, log_decrement_damping=0.011)
+    s1 = _sample(300.0, 0.01, 13.1, log_decrement_damping=0.011, unloaded=(_mode(22.28, 1e-5, 0.3),))
     s2 = _sample(330.0, -0.02, 14.2, note="flow diverged: ...; identified from the first 200 steps")
     s3 = DampingSample(400.0, math.nan, math.nan, error="flow diverged: residual 1e45")
     pt = FlutterPoint(mach=0.96, density=0.06339, mass_ratio=225.82, flutter_speed_m_s=310.0,
@@ -365,7 +431,7 @@ def test_flutter_h5_round_trip(tmp_path):
     assert (p.flutter_speed_m_s, p.fsi, p.wall_time_s, p.status) == (310.0, 0.31, 12.0, "ok")
     assert b.status == "failed" and b.mass_ratio is None and "no zero crossing" in b.message
     for got, want in zip(p.samples, pt.samples):
-        assert got.velocity == want.velocity and got.modes == want.modes
+        assert got.velocity == want.velocity and got.modes == want.modes and got.unloaded == want.unloaded
         assert (got.error, got.note, got.log_decrement_damping) == (want.error, want.note, want.log_decrement_damping)
         assert math.isnan(want.damping_ratio) == math.isnan(got.damping_ratio)
         if want.history is None:

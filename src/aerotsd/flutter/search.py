@@ -128,6 +128,8 @@ class DampingSample:
     earlier: a stalled inner iteration when large); error: set when the response failed (damping is then NaN);
     note: set when the damping comes from a record cut short (the flow diverged after the
     response had grown: identified from the steps before, kept only if it shows growth).
+    unloaded: identified modes passed over as the air's (:func:`split_unloaded`): not in
+    ``modes``, not critical.
     """
 
     velocity: float
@@ -146,6 +148,7 @@ class DampingSample:
     search_value: float = math.nan
     inner_mean: float = math.nan
     inner_at_max: float = math.nan
+    unloaded: tuple = ()
 
 
 @dataclass
@@ -260,6 +263,26 @@ def identify_coupled_modes(q: np.ndarray, dt_s: float, *, order: int, skip_fract
     return tuple(modes[i] for i in order_), (np.array([amps[i] for i in order_]) if amps else np.zeros((0, nc)))
 
 
+def split_unloaded(modes, frequencies_hz, damping_ratios, tol: float) -> tuple[tuple, tuple]:
+    """(loaded, unloaded) identified modes: a mode is unloaded when some in-vacuo mode r has
+    |f / f_r - 1| <= tol and |zeta - zeta_r| <= tol, i.e. the air has moved neither its frequency
+    nor its damping. Such a mode (one the air barely touches: a fin mode of a model whose fin
+    carries no air loads) sits at its structural damping at every speed; as the least damped
+    mode it would make the search cross zero on noise. The doublet-lattice k method passes over
+    the same branches (``g_hump`` = 2 ``tol``: g = 2 zeta). A flutter mode at its crossing
+    (zeta near zero) is passed over only if its frequency is also within ``tol`` of an in-vacuo
+    one, which coalescence flutter shifts by much more."""
+    if tol <= 0.0 or not len(modes):
+        return tuple(modes), ()
+    f0 = np.asarray(frequencies_hz, float)
+    z0 = np.broadcast_to(np.asarray(damping_ratios, float), f0.shape)
+    loaded, unloaded = [], []
+    for m in modes:
+        near = (np.abs(m.frequency_hz / f0 - 1.0) <= tol) & (np.abs(m.damping_ratio - z0) <= tol)
+        (unloaded if near.any() else loaded).append(m)
+    return tuple(loaded), tuple(unloaded)
+
+
 # ---- the problem at one Mach number -------------------------------------------------------------
 
 @dataclass
@@ -277,6 +300,9 @@ class ResponseSettings:
     skip_fraction : start of the record left out of the identification (start-up transient).
     extra_order : poles beyond 2 per structural mode in the pencil (aerodynamic lags, transients).
     min_amplitude : smallest normalised modal amplitude accepted as an aeroelastic mode.
+    unloaded_tol : an identified mode within this of an in-vacuo mode in both relative frequency
+        and damping ratio is one the air does not load and is passed over (:func:`split_unloaded`;
+        0 keeps every mode).
     pseudo_levels, s_top : dual-time pseudo steps of the internal iterations (None: the
         defaults of ``aeroelastic_response``); max_inner should cover the pseudo-step cycle.
     """
@@ -294,6 +320,7 @@ class ResponseSettings:
     skip_fraction: float = 0.1
     extra_order: int = 2
     min_amplitude: float = 0.02
+    unloaded_tol: float = 2.5e-3
     pseudo_levels: int | None = None
     s_top: float | None = None
 
@@ -506,6 +533,10 @@ def response_damping(problem: FlutterProblem, velocity: float, log=None, *, dens
     except IdentificationError as exc:
         smp.error = (diverged + "; " if diverged else "") + f"identification failed: {exc}"
         return smp
+    z_vac = getattr(problem.model, "damping_ratios", np.zeros_like(f))
+    loaded, unloaded = split_unloaded(modes, f, z_vac, s.unloaded_tol)
+    if loaded:
+        modes, smp.unloaded = loaded, unloaded       # else: no mode the air loads (V -> 0), keep all
     k = int(np.argmin([m.damping_ratio for m in modes]))
     crit = modes[k]
     if diverged:
@@ -518,9 +549,10 @@ def response_damping(problem: FlutterProblem, velocity: float, log=None, *, dens
     if log:
         ld = "" if smp.log_decrement_damping is None else f" (log dec {smp.log_decrement_damping:+.4f})"
         cut = "" if smp.note is None else f"; flow diverged at step {len(h.q) + 1}, identified before it"
+        un = f", {len(smp.unloaded)} unloaded mode(s) passed over" if smp.unloaded else ""
         log(f"  M {problem.mach:.3f}  V {velocity:7.2f} m/s: critical mode {crit.frequency_hz:6.2f} Hz, "
             f"damping {crit.damping_ratio:+.4f}{ld}; {len(h.q)} steps, inner {smp.inner_mean:.1f} of "
-            f"{s.max_inner} ({100 * smp.inner_at_max:.0f} % at max){cut}, {smp.wall_time_s:.1f} s")
+            f"{s.max_inner} ({100 * smp.inner_at_max:.0f} % at max){cut}{un}, {smp.wall_time_s:.1f} s")
     return smp
 
 
@@ -647,9 +679,11 @@ def _interpolated_root(evals, values=None):
 
 def _tracked_mode(stable: DampingSample, unstable: DampingSample, match: float = 0.25):
     """(damping, frequency) in ``stable`` of the mode nearest in frequency (within ``match``,
-    relative) to the critical mode of ``unstable``; its critical mode if none is that near."""
+    relative) to the critical mode of ``unstable`` (among its modes and those passed over as
+    unloaded); its critical mode if none is that near."""
     fu = unstable.frequency_hz
-    near = [m for m in stable.modes if m.damping_ratio > 0.0 and abs(m.frequency_hz - fu) <= match * fu]
+    near = [m for m in tuple(stable.modes) + tuple(stable.unloaded)       # the unstable mode may have been
+            if m.damping_ratio > 0.0 and abs(m.frequency_hz - fu) <= match * fu]   # passed over when stable
     if not near:
         return stable.damping_ratio, stable.frequency_hz
     m = min(near, key=lambda m: abs(m.frequency_hz - fu))

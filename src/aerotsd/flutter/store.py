@@ -48,6 +48,7 @@ def write_sample(g, s: DampingSample) -> None:
     g.attrs["error"] = s.error or ""
     g.attrs["note"] = s.note or ""
     g.attrs["modes"] = json.dumps([{k: float(getattr(m, k)) for k in _MODE_FIELDS} for m in s.modes])
+    g.attrs["unloaded_modes"] = json.dumps([{k: float(getattr(m, k)) for k in _MODE_FIELDS} for m in s.unloaded])
     if s.history is not None:
         for k, v in s.history.arrays().items():
             g.create_dataset(k, data=v)
@@ -71,6 +72,7 @@ def read_sample(g) -> DampingSample:
     s = DampingSample(**{k: float(a[k]) for k in _SAMPLE_FLOATS}, n_steps=int(a["n_steps"]),
                       **{k: float(a.get(k, math.nan)) for k in _SAMPLE_FLOATS_NEW},
                       modes=tuple(_mode(d) for d in json.loads(a.get("modes", "[]"))),
+                      unloaded=tuple(_mode(d) for d in json.loads(a.get("unloaded_modes", "[]"))),
                       log_decrement_damping=None if math.isnan(ld) else ld,
                       error=str(a.get("error", "")) or None, note=str(a.get("note", "")) or None)
     if all(k in g for k in _HISTORY):
