@@ -60,9 +60,12 @@ def read_euler(path: Path) -> tuple[dict, dict]:
 
 
 def tsd_station(sl, eta: float, side: str) -> tuple[np.ndarray, np.ndarray]:
-    """TSD Cp at span fraction eta (linear between the two nearest span nodes) on one side."""
+    """TSD Cp at span fraction eta (linear between the two nearest span nodes) on one side. A
+    surface's span nodes run with the block's y: eta falls along them on the left tail."""
     cp = sl.cp_pos if side == "upper" else sl.cp_neg
     e = np.asarray(sl.eta, float)
+    if e[0] > e[-1]:
+        e, cp = e[::-1], cp[:, ::-1]
     j = int(np.clip(np.searchsorted(e, eta) - 1, 0, e.size - 2))
     t = float(np.clip((eta - e[j]) / (e[j + 1] - e[j]), 0.0, 1.0))
     return np.asarray(sl.xc, float), (1.0 - t) * cp[:, j] + t * cp[:, j + 1]
