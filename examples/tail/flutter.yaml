@@ -26,7 +26,7 @@ flutter:
     - {mach: 0.90, density: 1.225, velocity_guess: 200.0}
     - {mach: 0.95, density: 1.225, velocity_guess: 200.0}
   steps_per_period: 12   # of the highest mode kept (102.4 Hz): dt_s = 0.81 ms, dt = 0.10 c_r/U at 200 m/s
-  periods: 8.0           # of the lowest mode (10.2 Hz): 963 steps per response; 0.78 s resolve the flutter mode's neighbours 2 Hz away (README.md)
+  periods: 6.0           # of the lowest mode (10.2 Hz): 722 steps per response; 3-4 periods do not resolve the flutter mode from its neighbours 2 Hz away, 5-8 agree (README.md)
   max_inner: 12
   # the linear cross-check (--aero dlm, M < 1): 16 strips per root chord of span (12 per tail, 16 on the
   # fin), 12 chordwise boxes (a box edge on the rudder's hinge line at 75 % chord)

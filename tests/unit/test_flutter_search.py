@@ -547,3 +547,29 @@ def test_flutter_h5_of_earlier_versions_reads(tmp_path):
     assert m.decay_rate == pytest.approx(-0.01 * 2 * math.pi * 13.0, rel=1e-15)
     assert m.damped_frequency_hz == pytest.approx(13.0 * math.sqrt(1 - 1e-4), rel=1e-15)
     assert math.isnan(m.phase_rad) and m.amplitude == 0.5
+
+
+def test_critical_mode_by_the_pole_fit_not_a_leaking_projection():
+    # three coordinates: a growing 23.6 Hz flutter mode mostly in coordinate 3, a large decaying
+    # 22.3 Hz mode (2 Hz away, 8 times its amplitude) in coordinate 1; with equal stiffnesses the
+    # in-vacuo mode carrying the flutter mode is 3. Over the 0.2 s record a projection on 23.6 Hz
+    # alone sees the neighbour's leakage in coordinate 1 as the larger
+    from types import SimpleNamespace
+
+    from aerotsd.aeroelastic.coupling import AeroelasticHistory
+    from aerotsd.flutter.search import ResponseSettings, _critical_mode
+
+    dt = 1.0 / 1200.0
+    t = np.arange(240) * dt
+    fl, nb = (np.array([_damped(f, z, tk) for tk in t]) for f, z in ((23.6, -0.004), (22.3, 0.01)))
+    q = np.column_stack([8.0 * nb + 0.2 * fl, 0.1 * nb, 0.6 * fl])
+    modes, _ = identify_coupled_modes(q, dt, order=6, skip_fraction=0.0)
+    crit = min(modes, key=lambda m: m.damping_ratio)
+    assert crit.frequency_hz == pytest.approx(23.6, rel=1e-6)
+    smp = DampingSample(250.0, crit.damping_ratio, crit.frequency_hz, modes=modes, dt_s=dt,
+                        history=AeroelasticHistory(t=list(t), q=list(q)))
+    problem = SimpleNamespace(settings=ResponseSettings(skip_fraction=0.0),
+                              model=SimpleNamespace(generalized_stiffnesses=np.ones(3)))
+    assert _critical_mode(problem, [smp]) == 3
+    z = np.exp(-2j * math.pi * 23.6 * t)
+    assert int(np.argmax(np.abs(z @ q))) == 0           # what the projection alone would say

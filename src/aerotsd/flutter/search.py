@@ -725,20 +725,27 @@ def matched_state(mach: float, eas: float) -> tuple[float, float, float]:
     return h, mach * at.speed_of_sound_m_s, at.density_kg_m3
 
 
-def _critical_mode(problem, samples, f_flutter: float) -> int:
+def _critical_mode(problem, samples) -> int:
     """1-based in-vacuo mode whose coordinate carries most of the flutter mode in the unstable
-    sample nearest the flutter point (largest |q_r| sqrt(K_r) of the mode at that frequency)."""
+    sample nearest the flutter point: the identified modes' poles (loaded and unloaded) are fitted
+    to every coordinate by least squares (as in :func:`_log_decrement_check`), and the critical
+    mode's amplitude |c_r| sqrt(K_r) is compared over the coordinates. A projection on the
+    flutter frequency alone leaks a large neighbour 2 Hz away into it over a short record."""
     bad = [s for s in samples if math.isfinite(s.damping_ratio) and s.damping_ratio <= 0 and s.history is not None]
     if not bad:
         return 0
     s = min(bad, key=lambda s: abs(s.damping_ratio))
     q = np.asarray(s.history.q, float)
-    if q.ndim != 2 or q.shape[0] < 8:
+    if q.ndim != 2 or q.shape[0] < 8 or not s.modes:
         return 0
     n0 = int(problem.settings.skip_fraction * q.shape[0])
     t = np.arange(q.shape[0] - n0) * s.dt_s
-    z = np.exp(-2j * math.pi * f_flutter * t)                 # projection on the flutter frequency
-    amp = np.abs(z @ q[n0:]) * np.sqrt(problem.model.generalized_stiffnesses)
+    modes = tuple(s.modes) + tuple(s.unloaded)
+    k = int(np.argmin([abs(m.frequency_hz - s.frequency_hz) for m in modes]))     # the sample's critical mode
+    basis = np.column_stack([np.ones_like(t)] + [f(np.exp(complex(m.decay_rate, 2 * math.pi * m.damped_frequency_hz)
+                                                           * t)) for m in modes for f in (np.real, np.imag)])
+    coef, *_ = np.linalg.lstsq(basis, q[n0:], rcond=None)
+    amp = np.hypot(coef[1 + 2 * k], coef[2 + 2 * k]) * np.sqrt(problem.model.generalized_stiffnesses)
     return int(np.argmax(amp)) + 1
 
 
@@ -826,6 +833,6 @@ def find_flutter(problem: FlutterProblem, v_guess: float, *, growth: float = 1.1
     qty = point_quantities(V, rho, f, b, mach=M, mass_ratio=mu, b_s=b_s, omega_alpha=omega_alpha, altitude_m=h)
     return FlutterPoint(mach=M, density=rho, mass_ratio=mu, flutter_speed_m_s=V, flutter_frequency_hz=f,
                         samples=samples, structural_g=g, wall_time_s=_time.perf_counter() - t0,
-                        steady_wall_time_s=problem.steady_wall_time_s, critical_mode=_critical_mode(problem, samples, f),
+                        steady_wall_time_s=problem.steady_wall_time_s, critical_mode=_critical_mode(problem, samples),
                         search=search, **qty)
 
