@@ -140,21 +140,27 @@ def test_station_cuts_give_the_tsd_section(tail, tmp_path):
 
 @pytest.mark.slow
 @pytest.mark.skipif(__import__("shutil").which("snappyHexMesh") is None, reason="OpenFOAM not installed")
-def test_coarse_mesh_snaps_to_the_tsd_surface(tail, tmp_path):
+@pytest.mark.parametrize("mesh, cells", [("coarse", (50_000, 200_000)), ("coarse_half", (25_000, 100_000))])
+def test_coarse_mesh_snaps_to_the_tsd_surface(tail, tmp_path, mesh, cells):
     """Slow (about a minute): the coarse snappyHexMesh mesh has the patches wall and farfield and
     its wall, cut at the stations, lies on the TSD surface within 5e-4 c_r (measured 1.5e-4; a
-    castellated, unsnapped wall would sit up to half a wall cell, 0.016 c_r, off it)."""
+    castellated, unsnapped wall would sit up to half a wall cell, 0.016 c_r, off it). The half
+    model (y >= 0, measured 43 % of the cells, 8e-5 c_r off) adds the patch symmetry; its y < 0
+    stations are the mirror images of the y > 0 ones."""
     import foam
 
     blocks, bodies = tail
     d = tmp_path / "case"
     d.mkdir()
-    foam.write_case(d, foam.FlowSpec(0.9), tail3d.RUNS["coarse"], two_d=False)
-    st = tail3d.build_mesh(d, "coarse", list(bodies.values()), log=lambda s: None)
-    assert set(foam.read_boundary(d)) >= {"wall", "farfield"}
-    assert 50_000 < st["Cells"] < 200_000
+    half = tail3d.MESHES[mesh].half
+    foam.write_case(d, foam.FlowSpec(0.9), tail3d.RUNS[mesh], two_d=False, symmetry=half)
+    st = tail3d.build_mesh(d, mesh, list(bodies.values()), log=lambda s: None)
+    assert set(foam.read_boundary(d)) >= {"wall", "farfield"} | ({"symmetry"} if half else set())
+    assert cells[0] < st["Cells"] < cells[1]
     polys, _ = tail3d.wall_faces(d)
-    cuts = tail3d.station_cuts(tail3d.WallCp3D(polys, np.zeros(len(polys))), blocks)
+    if half:
+        assert min(p[:, 1].min() for p in polys) >= 0.0
+    cuts = tail3d.station_cuts(tail3d.WallCp3D(polys, np.zeros(len(polys))), blocks, half=half)
     surfs = {g.name: g for gs in blocks.values() for g in gs}
     for c in cuts:
         g = surfs[c["surface"]]

@@ -261,16 +261,17 @@ def free_stream_velocity(flow: FlowSpec) -> np.ndarray:
     return np.array([u * np.cos(a), 0.0, u * np.sin(a)])
 
 
-def write_case(case: Path, flow: FlowSpec, run: RunSpec, two_d: bool = True) -> None:
+def write_case(case: Path, flow: FlowSpec, run: RunSpec, two_d: bool = True, symmetry: bool = False) -> None:
     """Fields, thermophysics (inviscid air, gamma = 1.4) and controls of a rhoCentralFoam LTS case.
 
     Wall: slip (U), zeroGradient (p, T). Far field: freestreamVelocity / freestreamPressure, which
     impose U at inflow and p at outflow and extrapolate the other (the subsonic characteristic
-    split), T inletOutlet.
+    split), T inletOutlet. ``symmetry``: a patch ``symmetry`` of type symmetryPlane (a half model).
     """
     U = free_stream_velocity(flow)
     uv = f"({U[0]:.10g} {U[1]:.10g} {U[2]:.10g})"
     empty = "    frontAndBack { type empty; }\n" if two_d else ""
+    empty += "    symmetry { type symmetryPlane; }\n" if symmetry else ""
     fields = {
         "U": ("volVectorField", "[0 1 -1 0 0 0 0]", f"uniform {uv}",
               f"    wall {{ type slip; }}\n    farfield {{ type freestreamVelocity; freestreamValue uniform {uv}; value uniform {uv}; }}\n"),

@@ -35,7 +35,7 @@ import re
 import subprocess
 import sys
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -303,6 +303,7 @@ class Mesh3DSpec:
     feature_level: int = 6
     bands: tuple = ((0.08, 5), (0.3, 4), (1.0, 3), (3.0, 2), (6.0, 1))   # (distance, level)
     feature_angle: float = 30.0
+    half: bool = False      # y >= 0 only, a symmetryPlane at y = 0 (alpha = beta = 0: mirror flow)
 
     def wall_cell(self) -> float:
         return self.cell0 / 2 ** self.surface_level
@@ -313,8 +314,12 @@ MESHES = {
     "medium": Mesh3DSpec(surface_level=6, feature_level=7, bands=((0.05, 6), (0.15, 5), (0.5, 4), (1.5, 3), (4.0, 2), (7.0, 1))),
     "fine": Mesh3DSpec(surface_level=7, feature_level=8, bands=((0.03, 7), (0.1, 6), (0.3, 5), (1.0, 4), (2.5, 3), (5.0, 2), (8.0, 1))),
 }
+# the same meshes on the half domain y >= 0 (half the cells and the time; the flow at alpha = beta
+# = 0 is the mirror image of itself about the fin's plane y = 0)
+MESHES.update({f"{k}_half": replace(v, box=(v.box[0], (0.0, v.box[1][1]), v.box[2]), half=True)
+               for k, v in list(MESHES.items())})
 RUNS = {m: foam.RunSpec(min_iterations=4000, max_iterations=12000, chunk=500, write_every=250, dcp_tol=0.0, keep_times=3)
-        for m in ("coarse", "medium", "fine")}
+        for m in MESHES}
 # a point of the flow region (not on a background cell face)
 LOCATION_IN_MESH = (-3.0137, 0.5123, 2.5311)
 
@@ -328,6 +333,7 @@ def write_mesh_dicts(case: Path, spec: Mesh3DSpec) -> None:
     n = [int(round((b - a) / spec.cell0)) for a, b in spec.box]
     sysd = case / "system"
     sysd.mkdir(parents=True, exist_ok=True)
+    symmetry = "\n    symmetry\n    {\n        type symmetryPlane;\n        faces ( (0 1 5 4) );\n    }" if spec.half else ""
     (sysd / "blockMeshDict").write_text(_dict("dictionary", "blockMeshDict") + f"""\
 convertToMeters 1;
 vertices
@@ -342,8 +348,8 @@ boundary
     farfield
     {{
         type patch;
-        faces ( (0 3 2 1) (4 5 6 7) (0 4 7 3) (1 2 6 5) (0 1 5 4) (3 7 6 2) );
-    }}
+        faces ( (0 3 2 1) (4 5 6 7) (0 4 7 3) (1 2 6 5) {"" if spec.half else "(0 1 5 4) "}(3 7 6 2) );
+    }}{symmetry}
 );
 mergePatchPairs ();
 """)
@@ -502,11 +508,12 @@ def setup(key: str, mesh: str, log=print, body_spec: BodySpec = BodySpec()) -> P
     if (d / "mesh.json").exists() and (d / "system" / "controlDict").exists():
         return d
     d.mkdir(parents=True, exist_ok=True)
-    foam.write_case(d, flow_of(case), run, two_d=False)
+    sym = MESHES[mesh].half
+    foam.write_case(d, flow_of(case), run, two_d=False, symmetry=sym)
     st = build_mesh(d, mesh, tail_bodies(blocks, body_spec), log=log)
     import shutil
     shutil.rmtree(d / "0", ignore_errors=True)      # snappy's cellLevel etc.; fields written anew
-    foam.write_case(d, flow_of(case), run, two_d=False)
+    foam.write_case(d, flow_of(case), run, two_d=False, symmetry=sym)
     log(f"{d.name}: mesh {st}")
     return d
 
@@ -517,6 +524,7 @@ def station_monitor(case_path: Path, blocks: dict, mach: float):
     ``foam.WallCp`` (wall-face order, as ``wall_faces``) or a WallCp3D."""
     cs = cp_star_isentropic(mach)
     geo = {}
+    half = is_half(case_path)
 
     def f(w):
         if not isinstance(w, WallCp3D):
@@ -527,7 +535,7 @@ def station_monitor(case_path: Path, blocks: dict, mach: float):
             if len(w.cp) != len(g.polys):
                 raise ValueError(f"{case_path}: {len(w.cp)} wall values for {len(g.polys)} wall faces")
             w = WallCp3D(g.polys, np.asarray(w.cp), g.lo, g.hi)
-        return [shock(st["x_c"], st["cp"], cs).x for st in station_cuts(w, blocks)]
+        return [shock(st["x_c"], st["cp"], cs).x for st in station_cuts(w, blocks, half)]
     return f
 
 
@@ -603,12 +611,25 @@ def cut_plane(w: WallCp3D, axis: int, value: float):
     return np.array(idx, int), np.array(mids).reshape(-1, 3)
 
 
-def station_cuts(w: WallCp3D, blocks: dict) -> list[dict]:
+def is_half(case: Path) -> bool:
+    """Whether the case's mesh is a half model (mesh.json's spec)."""
+    m = case / "mesh.json"
+    return bool(m.exists() and json.loads(m.read_text())["spec"].get("half", False))
+
+
+# the mirror image about y = 0 of each station side a half model lacks
+MIRROR = {("ht_left", "upper"): ("ht_right", "upper"), ("ht_left", "lower"): ("ht_right", "lower"),
+          ("fin", "upper"): ("fin", "lower")}
+
+
+def station_cuts(w: WallCp3D, blocks: dict, half: bool = False) -> list[dict]:
     """Cp along every seed station (STATIONS), split into the block's upper and lower side.
 
     Horizontal block: the plane y = y_b(eta), upper z > 0. Vertical block: the plane
     z = z_origin + y_b(eta), block z_b = -y, so its upper side is y < 0 (the TSD's convention).
-    x_c = (x - x_le) / c with the TSD's planform at that station.
+    x_c = (x - x_le) / c with the TSD's planform at that station. ``half``: the mesh holds y >= 0
+    only; the sides at y < 0 (the left tail, the fin's upper side) are the mirror images (MIRROR)
+    of those at y > 0, their points with y -> -y.
     """
     out = []
     surfs = {g.name: g for gs in blocks.values() for g in gs}
@@ -628,6 +649,13 @@ def station_cuts(w: WallCp3D, blocks: dict) -> list[dict]:
                 o = np.argsort(xc[k])
                 out.append(dict(surface=name, eta=eta, side=side, x_c=xc[k][o], cp=w.cp[idx[k]][o],
                                 xyz=mid[k][o]))
+    if half:
+        by = {(c["surface"], c["eta"], c["side"]): c for c in out}
+        for c in out:
+            src = MIRROR.get((c["surface"], c["side"]))
+            if src is not None:
+                m = by[(src[0], c["eta"], src[1])]
+                c.update(x_c=m["x_c"], cp=m["cp"], xyz=m["xyz"] * np.array([1.0, -1.0, 1.0]))
     return out
 
 
@@ -670,7 +698,9 @@ def extract(keys, mesh: str, outdir: Path = REFERENCE, log=print, note: str = ""
             "mesh": f"{mesh}: snappyHexMesh (castellated + snap, no layers) in a blockMesh box {sp['box']} c_r, "
                     f"{st.get('Cells', '?')} cells, {st['wall_faces']} wall faces, wall cell {st['wall_cell']:.4g} c_r, "
                     f"checkMesh {st.get('checkMesh', '?')}",
-            "boundary": "slip wall; freestreamVelocity / freestreamPressure far field",
+            "boundary": "slip wall; freestreamVelocity / freestreamPressure far field"
+                        + ("; half model: symmetryPlane at y = 0, the rows of ht_left and of the fin's upper side are "
+                           "the mirror images of ht_right and of its lower side" if is_half(d) else ""),
             "started_from": "uniform flow",
             "iterations": r["iterations"],
             "residual": f"rms d(rho)/rho_inf per iteration over the last {interval} = {r['drho_rms_per_iter']:.2e}; "
@@ -684,7 +714,7 @@ def extract(keys, mesh: str, outdir: Path = REFERENCE, log=print, note: str = ""
         if note:
             meta["note"] = note
         p = outdir / f"{case_name(key)}_{mesh}.csv"
-        write_station_csv(p, meta, station_cuts(w, blocks))
+        write_station_csv(p, meta, station_cuts(w, blocks, is_half(d)))
         log(f"{d.name}: wrote {p}")
         paths.append(p)
     return paths
