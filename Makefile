@@ -29,7 +29,7 @@ euler: $(STAMP)
 
 # Euler reference of the horizontal + vertical tail (3-D, snappyHexMesh; validation/euler/README.md):
 # M = 0.90 and 0.95 one after the other, in the background, one core, niced, restartable.
-# EULER_TAIL_MESH=coarse|medium|fine (default coarse); EULER_TAIL_PROCS=2 runs on both cores (mpirun).
+# EULER_TAIL_MESH=coarse|medium|fine, or coarse_half|medium_half|fine_half (the half model y >= 0; default coarse); EULER_TAIL_PROCS=2 runs on both cores (mpirun).
 EULER_TAIL_MESH ?= coarse
 EULER_TAIL_PROCS ?= 1
 euler-tail: $(STAMP)

@@ -20,7 +20,8 @@ thickness)); the vertical plate is continued down to the horizontal plate (the T
 block's bottom, the interface plane z = 0.15). README.md: every choice and why.
 
 Mesh: blockMesh background box (far field), snappyHexMesh castellated + snap, no layers (Euler).
-Patches ``wall`` and ``farfield``. Case and run: ``foam.write_case`` / ``foam.run_solver``
+Patches ``wall`` and ``farfield``; the ``*_half`` meshes hold y >= 0 only, with a ``symmetry``
+patch (symmetryPlane) at y = 0, and write the y < 0 stations as mirror images. Case and run: ``foam.write_case`` / ``foam.run_solver``
 (rhoCentralFoam, local time stepping, serial under ``nice -n 10``, restart from the latest written
 time). Run directories go to out/euler_tail/<case>_<mesh>/ (not committed).
 """
