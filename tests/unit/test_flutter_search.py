@@ -340,7 +340,7 @@ class _UnloadedModeProblem(_DivergingProblem):
 
         super().__init__(0.0, 10**9)
         self.zeta_u = zeta_u
-        self.settings = dataclasses.replace(self.settings, unloaded_tol=tol)
+        self.settings = dataclasses.replace(self.settings, unloaded_damping_tol=tol)
 
     def response(self, velocity, log=None, history=None, **kw):
         _, dt_s, n = self.time_step(velocity)
@@ -359,14 +359,17 @@ def _damped(f, z, t):
 
 
 def test_split_unloaded_within_tolerance_of_an_in_vacuo_mode():
-    # passed over: within 2.5e-3 of an in-vacuo mode in relative frequency AND in damping ratio;
-    # kept: the same frequency with damping moved by 3e-3, or zero damping 0.5 % off in frequency
+    # passed over: within 2.5e-3 of an in-vacuo mode in damping ratio AND 5e-3 in relative
+    # frequency (the 63.55 Hz mode: a mode of the tails that the air barely loads, 0.32 % above its 63.35 Hz);
+    # kept: the same frequency with damping moved by 3e-3, or zero damping 0.6 % off in frequency
     # (a flutter mode at its crossing)
-    f0, z0 = [10.2186, 22.2852, 27.3953], [0.0, 0.0, 0.01]
-    modes = (_mode(10.22, 8e-5), _mode(22.2852, 3e-3), _mode(22.40, 0.0), _mode(27.35, 0.0102), _mode(24.2, 0.0047))
-    loaded, unloaded = split_unloaded(modes, f0, z0, 2.5e-3)
-    assert [m.frequency_hz for m in unloaded] == [10.22, 27.35]
-    assert [m.frequency_hz for m in loaded] == [22.2852, 22.40, 24.2]
+    f0, z0 = [10.2186, 22.2852, 27.3953, 63.3472], [0.0, 0.0, 0.01, 0.0]
+    modes = (_mode(10.22, 8e-5), _mode(22.2852, 3e-3), _mode(22.42, 0.0), _mode(27.35, 0.0102), _mode(24.2, 0.0047),
+             _mode(63.55, -3e-4))
+    loaded, unloaded = split_unloaded(modes, f0, z0, 2.5e-3, 5e-3)
+    assert [m.frequency_hz for m in unloaded] == [10.22, 27.35, 63.55]
+    assert [m.frequency_hz for m in loaded] == [22.2852, 22.42, 24.2]
+    assert split_unloaded(modes, f0, z0, 2.5e-3)[1] == unloaded[:2]      # one tolerance for both
     assert split_unloaded(modes, f0, z0, 0.0) == (modes, ())
 
 
@@ -457,7 +460,8 @@ def test_find_flutter_replays_saved_responses(monkeypatch):
 
     monkeypatch.setattr(S, "response_damping", fake)
     prob = SimpleNamespace(mach=0.96, density=0.06339, mass_ratio=225.82, steady_wall_time_s=0.0, c_ref=0.5587,
-                           model=SimpleNamespace(damping_ratios=np.zeros(1)))
+                           settings=S.ResponseSettings(),
+                           model=SimpleNamespace(damping_ratios=np.zeros(1), frequencies_hz=np.array([9.6])))
     seen = []
     first = S.find_flutter(prob, 250.0, on_sample=lambda smp: seen.append(len(smp)))
     n = len(calls)
@@ -573,3 +577,18 @@ def test_critical_mode_by_the_pole_fit_not_a_leaking_projection():
     assert _critical_mode(problem, [smp]) == 3
     z = np.exp(-2j * math.pi * 23.6 * t)
     assert int(np.argmax(np.abs(z @ q))) == 0           # what the projection alone would say
+
+
+def test_replayed_response_is_split_again_with_the_current_tolerances():
+    # a response saved when its 63.55 Hz mode counted as loaded (and critical, -3e-4) is, replayed
+    # under the default tolerances, a sample whose critical mode is the 23.9 Hz one (+0.004)
+    from types import SimpleNamespace
+
+    from aerotsd.flutter.search import ResponseSettings, reclassify
+
+    saved = DampingSample(200.0, -3e-4, 63.55, modes=(_mode(23.9, 0.004), _mode(63.55, -3e-4)))
+    problem = SimpleNamespace(settings=ResponseSettings(),
+                              model=SimpleNamespace(frequencies_hz=np.array([22.2852, 63.3472]), damping_ratios=None))
+    s = reclassify(problem, saved)
+    assert (s.frequency_hz, s.damping_ratio) == (23.9, 0.004)
+    assert [m.frequency_hz for m in s.unloaded] == [63.55]

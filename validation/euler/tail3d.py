@@ -540,18 +540,20 @@ def station_monitor(case_path: Path, blocks: dict, mach: float):
     return f
 
 
-def run(keys, mesh: str, log=print, procs: int = 1) -> None:
+def run(keys, mesh: str, log=print, procs: int = 1, min_iterations: int | None = None) -> None:
     """Each case to convergence, one after the other; ``procs`` > 1 runs decomposed with mpirun
-    (foam.run_solver), the decomposition kept between sittings."""
+    (foam.run_solver), the decomposition kept between sittings. ``min_iterations`` overrides
+    RUNS[mesh]'s (continue a run that the shock criterion stopped while the wall Cp still moved)."""
     env = foam.foam_env()
+    spec = RUNS[mesh] if min_iterations is None else replace(RUNS[mesh], min_iterations=min_iterations)
     for key in keys:
         d = setup(key, mesh, log)
         case, _, blocks = load_tail(CASES[key])
         log(f"{d.name}: from iteration {int(foam.written_times(d)[-1])}, {procs} process(es)")
-        foam.set_control(d, "writeInterval", RUNS[mesh].write_every)      # a feasibility run may have changed it
+        foam.set_control(d, "writeInterval", spec.write_every)      # a feasibility run may have changed it
         cores = json.loads((d / "cores.json").read_text()) if (d / "cores.json").exists() else []
         (d / "cores.json").write_text(json.dumps(sorted(set(cores) | {procs})))
-        r = foam.run_solver(d, flow_of(case), RUNS[mesh], env, log, station_monitor(d, blocks, case.flow.mach),
+        r = foam.run_solver(d, flow_of(case), spec, env, log, station_monitor(d, blocks, case.flow.mach),
                             procs=procs)
         log(f"{d.name}: stopped at {r}")
         extract([key], mesh, log=log)
@@ -754,13 +756,16 @@ def main(argv=None) -> int:
     ap.add_argument("--mesh", default="coarse", choices=list(MESHES))
     ap.add_argument("--iterations", type=int, default=200, help="feasibility: solver iterations")
     ap.add_argument("--procs", type=int, default=1, help="run: MPI processes (1: serial; 2: both cores)")
+    ap.add_argument("--min-iterations", type=int, default=None,
+                    help="run: iterations before the shock criterion may stop it (default: the mesh's)")
     ap.add_argument("-o", "--out", type=Path, default=None)
     ap.add_argument("--background", action="store_true", help="detach; log to out/euler_tail/driver.log")
     a = ap.parse_args(argv)
     keys = a.case or list(CASES)
     if a.background:
+        extra = [] if a.min_iterations is None else ["--min-iterations", str(a.min_iterations)]
         return foam.detach([sys.executable, __file__, a.action, "--case", *keys, "--mesh", a.mesh,
-                            "--iterations", str(a.iterations), "--procs", str(a.procs)], OUT)
+                            "--iterations", str(a.iterations), "--procs", str(a.procs), *extra], OUT)
     log = lambda s: print(time.strftime("%H:%M:%S"), s, flush=True)  # noqa: E731
     if a.action == "stl":
         _, _, blocks = load_tail(CASES[keys[0]])
@@ -774,7 +779,7 @@ def main(argv=None) -> int:
         for k in keys:
             setup(k, a.mesh, log)
     elif a.action == "run":
-        run(keys, a.mesh, log, a.procs)
+        run(keys, a.mesh, log, a.procs, a.min_iterations)
     elif a.action == "extract":
         extract(keys, a.mesh, a.out or REFERENCE, log)
     elif a.action == "feasibility":

@@ -120,7 +120,8 @@ def response_settings(f, mach: float) -> ResponseSettings:
                             max_inner=f.max_inner,
                             inner_tol=f.inner_tol, q_tol=f.q_tol, time_order=f.time_order, integrator=f.integrator,
                             perturbation=f.perturbation, excite_mode=f.excite_mode, skip_fraction=f.skip_fraction,
-                            unloaded_tol=f.unloaded_tol,
+                            unloaded_damping_tol=f.unloaded_damping_tol,
+                            unloaded_frequency_tol=f.unloaded_frequency_tol,
                             pseudo_levels=f.pseudo_levels, s_top=f.s_top)
 
 

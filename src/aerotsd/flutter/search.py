@@ -263,22 +263,25 @@ def identify_coupled_modes(q: np.ndarray, dt_s: float, *, order: int, skip_fract
     return tuple(modes[i] for i in order_), (np.array([amps[i] for i in order_]) if amps else np.zeros((0, nc)))
 
 
-def split_unloaded(modes, frequencies_hz, damping_ratios, tol: float) -> tuple[tuple, tuple]:
+def split_unloaded(modes, frequencies_hz, damping_ratios, damping_tol: float,
+                   frequency_tol: float | None = None) -> tuple[tuple, tuple]:
     """(loaded, unloaded) identified modes: a mode is unloaded when some in-vacuo mode r has
-    |f / f_r - 1| <= tol and |zeta - zeta_r| <= tol, i.e. the air has moved neither its frequency
-    nor its damping. Such a mode (one the air barely touches: a fin mode of a model whose fin
-    carries no air loads) sits at its structural damping at every speed; as the least damped
-    mode it would make the search cross zero on noise. The doublet-lattice k method passes over
-    the same branches (``g_hump`` = 2 ``tol``: g = 2 zeta). A flutter mode at its crossing
-    (zeta near zero) is passed over only if its frequency is also within ``tol`` of an in-vacuo
-    one, which coalescence flutter shifts by much more."""
-    if tol <= 0.0 or not len(modes):
+    |zeta - zeta_r| <= damping_tol and |f / f_r - 1| <= frequency_tol (default: damping_tol),
+    i.e. the air has moved neither its damping nor its frequency by more. Such a mode (one the air
+    barely touches: a fin mode of a model whose fin carries no air loads, an in-plane mode) sits
+    near its structural damping at every speed; as the least damped mode it would make the search
+    cross zero on noise. The doublet-lattice k method passes over the same branches (``g_hump`` =
+    2 ``damping_tol``: g = 2 zeta). A flutter mode at its crossing (zeta near zero) is passed over
+    only if its frequency is also within ``frequency_tol`` of an in-vacuo one, which coalescence
+    flutter shifts by much more; then the root still follows it (:func:`_tracked_mode`)."""
+    ftol = damping_tol if frequency_tol is None else frequency_tol
+    if damping_tol <= 0.0 or ftol <= 0.0 or not len(modes):
         return tuple(modes), ()
     f0 = np.asarray(frequencies_hz, float)
     z0 = np.broadcast_to(np.asarray(damping_ratios, float), f0.shape)
     loaded, unloaded = [], []
     for m in modes:
-        near = (np.abs(m.frequency_hz / f0 - 1.0) <= tol) & (np.abs(m.damping_ratio - z0) <= tol)
+        near = (np.abs(m.frequency_hz / f0 - 1.0) <= ftol) & (np.abs(m.damping_ratio - z0) <= damping_tol)
         (unloaded if near.any() else loaded).append(m)
     return tuple(loaded), tuple(unloaded)
 
@@ -300,9 +303,9 @@ class ResponseSettings:
     skip_fraction : start of the record left out of the identification (start-up transient).
     extra_order : poles beyond 2 per structural mode in the pencil (aerodynamic lags, transients).
     min_amplitude : smallest normalised modal amplitude accepted as an aeroelastic mode.
-    unloaded_tol : an identified mode within this of an in-vacuo mode in both relative frequency
-        and damping ratio is one the air does not load and is passed over (:func:`split_unloaded`;
-        0 keeps every mode).
+    unloaded_damping_tol, unloaded_frequency_tol : an identified mode within these of an in-vacuo
+        mode in damping ratio and in relative frequency is one the air does not load and is passed
+        over (:func:`split_unloaded`; 0 keeps every mode).
     pseudo_levels, s_top : dual-time pseudo steps of the internal iterations (None: the
         defaults of ``aeroelastic_response``); max_inner should cover the pseudo-step cycle.
     """
@@ -320,7 +323,8 @@ class ResponseSettings:
     skip_fraction: float = 0.1
     extra_order: int = 2
     min_amplitude: float = 0.02
-    unloaded_tol: float = 2.5e-3
+    unloaded_damping_tol: float = 2.5e-3
+    unloaded_frequency_tol: float = 5e-3
     pseudo_levels: int | None = None
     s_top: float | None = None
 
@@ -533,10 +537,7 @@ def response_damping(problem: FlutterProblem, velocity: float, log=None, *, dens
     except IdentificationError as exc:
         smp.error = (diverged + "; " if diverged else "") + f"identification failed: {exc}"
         return smp
-    z_vac = getattr(problem.model, "damping_ratios", np.zeros_like(f))
-    loaded, unloaded = split_unloaded(modes, f, z_vac, s.unloaded_tol)
-    if loaded:
-        modes, smp.unloaded = loaded, unloaded       # else: no mode the air loads (V -> 0), keep all
+    modes, smp.unloaded = _split(problem, modes)
     k = int(np.argmin([m.damping_ratio for m in modes]))
     crit = modes[k]
     if diverged:
@@ -553,6 +554,27 @@ def response_damping(problem: FlutterProblem, velocity: float, log=None, *, dens
         log(f"  M {problem.mach:.3f}  V {velocity:7.2f} m/s: critical mode {crit.frequency_hz:6.2f} Hz, "
             f"damping {crit.damping_ratio:+.4f}{ld}; {len(h.q)} steps, inner {smp.inner_mean:.1f} of "
             f"{s.max_inner} ({100 * smp.inner_at_max:.0f} % at max){cut}{un}, {smp.wall_time_s:.1f} s")
+    return smp
+
+
+def _split(problem, modes) -> tuple[tuple, tuple]:
+    """(modes, unloaded) of a response by :func:`split_unloaded` with the problem's settings; all
+    modes kept when none is loaded (V -> 0)."""
+    s, f = problem.settings, problem.model.frequencies_hz
+    z_vac = getattr(problem.model, "damping_ratios", None)
+    loaded, unloaded = split_unloaded(modes, f, np.zeros_like(f) if z_vac is None else z_vac,
+                                      s.unloaded_damping_tol, s.unloaded_frequency_tol)
+    return (loaded, unloaded) if loaded else (tuple(modes), ())
+
+
+def reclassify(problem, smp: DampingSample) -> DampingSample:
+    """A saved response's modes split again with the problem's current settings (a resumed search
+    may run with other tolerances than the one that saved it), its critical mode taken anew."""
+    if smp.error or not (smp.modes or smp.unloaded) or smp.note:
+        return smp
+    smp.modes, smp.unloaded = _split(problem, tuple(smp.modes) + tuple(smp.unloaded))
+    crit = min(smp.modes, key=lambda m: m.damping_ratio)
+    smp.damping_ratio, smp.frequency_hz = crit.damping_ratio, crit.frequency_hz
     return smp
 
 
@@ -789,6 +811,8 @@ def find_flutter(problem: FlutterProblem, v_guess: float, *, growth: float = 1.1
     def damping(x):
         _, v, rho = state(x)
         smp = replay(v) if replay is not None else None
+        if smp is not None:
+            smp = reclassify(problem, smp)
         if smp is None:
             f_est = next((p.frequency_hz for p in reversed(samples) if math.isfinite(p.frequency_hz)), None)
             shown = {} if progress is None else dict(progress=progress)     # (stand-ins without it in tests)

@@ -208,9 +208,11 @@ class FlutterSpec(_Model):
     excite_mode: int = Field(1, ge=1, description="mode given the initial velocity, 1-based")
     skip_fraction: float = Field(0.1, ge=0.0, lt=0.9, description="start of the record left out of the "
                                  "identification (start-up transient)")
-    unloaded_tol: float = Field(2.5e-3, ge=0.0, lt=0.1, description="an identified mode within this of an "
-                                "in-vacuo mode in relative frequency and in damping ratio is one the air does not "
-                                "load: passed over as critical mode (0: none is)")
+    unloaded_damping_tol: float = Field(2.5e-3, ge=0.0, lt=0.1, description="an identified mode within this of an "
+                                        "in-vacuo mode's damping ratio, and within unloaded_frequency_tol of its "
+                                        "frequency, is one the air does not load: not taken as critical (0: every "
+                                        "mode is); the lattice's g_hump is twice it")
+    unloaded_frequency_tol: float = Field(5e-3, ge=0.0, lt=0.1, description="... and this in relative frequency")
     growth: float = Field(1.1, gt=1.0, le=3.0, description="bracket expansion factor per step")
     max_bracket: int = Field(8, ge=1, le=50, description="bracket expansion steps, at most")
     damping_tol: float = Field(1e-3, gt=0.0, lt=0.5, description="refinement stops at |damping ratio| below this")
