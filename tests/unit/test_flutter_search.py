@@ -369,8 +369,8 @@ def test_split_unloaded_within_tolerance_of_an_in_vacuo_mode():
     loaded, unloaded = split_unloaded(modes, f0, z0, 2.5e-3, 5e-3)
     assert [m.frequency_hz for m in unloaded] == [10.22, 27.35, 63.55]
     assert [m.frequency_hz for m in loaded] == [22.2852, 22.42, 24.2]
-    assert split_unloaded(modes, f0, z0, 2.5e-3)[1] == unloaded[:2]      # one tolerance for both
-    assert split_unloaded(modes, f0, z0, 0.0) == (modes, ())
+    assert split_unloaded(modes, f0, z0, 2.5e-3, 2.5e-3)[1] == unloaded[:2]     # the 63.55 Hz one needs 5e-3
+    assert split_unloaded(modes, f0, z0, 0.0, 5e-3) == (modes, ())
 
 
 @pytest.mark.parametrize("zeta_u", [-2e-4, 1e-4])

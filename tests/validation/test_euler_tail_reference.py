@@ -44,7 +44,11 @@ def tc():
     return _module()
 
 
-@pytest.mark.parametrize("path", CSVS, ids=[p.stem for p in CSVS])
+# M = 0.90 in the default run (about 30 s), the others with the slow tests (`make validate`)
+CASES = [pytest.param(p, id=p.stem, marks=() if p.stem == "tail_M090_coarse" else pytest.mark.slow) for p in CSVS]
+
+
+@pytest.mark.parametrize("path", CASES)
 def test_tsd_tail_against_euler(tc, path):
     mach = int(path.stem.split("_")[1][1:]) / 100.0
     meta, euler = tc.read_euler(path)

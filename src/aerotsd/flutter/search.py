@@ -264,9 +264,9 @@ def identify_coupled_modes(q: np.ndarray, dt_s: float, *, order: int, skip_fract
 
 
 def split_unloaded(modes, frequencies_hz, damping_ratios, damping_tol: float,
-                   frequency_tol: float | None = None) -> tuple[tuple, tuple]:
+                   frequency_tol: float) -> tuple[tuple, tuple]:
     """(loaded, unloaded) identified modes: a mode is unloaded when some in-vacuo mode r has
-    |zeta - zeta_r| <= damping_tol and |f / f_r - 1| <= frequency_tol (default: damping_tol),
+    |zeta - zeta_r| <= damping_tol and |f / f_r - 1| <= frequency_tol,
     i.e. the air has moved neither its damping nor its frequency by more. Such a mode (one the air
     barely touches: a fin mode of a model whose fin carries no air loads, an in-plane mode) sits
     near its structural damping at every speed; as the least damped mode it would make the search
@@ -274,14 +274,13 @@ def split_unloaded(modes, frequencies_hz, damping_ratios, damping_tol: float,
     2 ``damping_tol``: g = 2 zeta). A flutter mode at its crossing (zeta near zero) is passed over
     only if its frequency is also within ``frequency_tol`` of an in-vacuo one, which coalescence
     flutter shifts by much more; then the root still follows it (:func:`_tracked_mode`)."""
-    ftol = damping_tol if frequency_tol is None else frequency_tol
-    if damping_tol <= 0.0 or ftol <= 0.0 or not len(modes):
+    if damping_tol <= 0.0 or frequency_tol <= 0.0 or not len(modes):
         return tuple(modes), ()
     f0 = np.asarray(frequencies_hz, float)
     z0 = np.broadcast_to(np.asarray(damping_ratios, float), f0.shape)
     loaded, unloaded = [], []
     for m in modes:
-        near = (np.abs(m.frequency_hz / f0 - 1.0) <= ftol) & (np.abs(m.damping_ratio - z0) <= damping_tol)
+        near = (np.abs(m.frequency_hz / f0 - 1.0) <= frequency_tol) & (np.abs(m.damping_ratio - z0) <= damping_tol)
         (unloaded if near.any() else loaded).append(m)
     return tuple(loaded), tuple(unloaded)
 
@@ -546,7 +545,7 @@ def response_damping(problem: FlutterProblem, velocity: float, log=None, *, dens
             return smp
         smp.note = diverged + f"; identified from the first {len(q)} of the {len(h.q)} steps before"
     smp.modes, smp.damping_ratio, smp.frequency_hz = modes, crit.damping_ratio, crit.frequency_hz
-    smp.log_decrement_damping = _log_decrement_check(q, dt_s, modes, k, s.skip_fraction)
+    smp.log_decrement_damping = _log_decrement_check(q, dt_s, modes + smp.unloaded, k, s.skip_fraction)
     if log:
         ld = "" if smp.log_decrement_damping is None else f" (log dec {smp.log_decrement_damping:+.4f})"
         cut = "" if smp.note is None else f"; flow diverged at step {len(h.q) + 1}, identified before it"
@@ -578,17 +577,24 @@ def reclassify(problem, smp: DampingSample) -> DampingSample:
     return smp
 
 
+def _pole_fit(q: np.ndarray, dt_s: float, modes, skip_fraction: float):
+    """(record y, basis, coefficients) of the least-squares fit of a constant and the identified
+    modes' known poles (columns 1 + 2k, 2 + 2k: Re and Im of exp(s_k t)) to every coordinate of
+    the record after its first ``skip_fraction``."""
+    y = q[int(skip_fraction * q.shape[0]):]
+    t = np.arange(y.shape[0]) * dt_s
+    s_all = [complex(m.decay_rate, 2 * math.pi * m.damped_frequency_hz) for m in modes]
+    basis = np.column_stack([np.ones_like(t)] + [f(np.exp(sk * t)) for sk in s_all for f in (np.real, np.imag)])
+    coef, *_ = np.linalg.lstsq(basis, y, rcond=None)
+    return y, basis, coef
+
+
 def _log_decrement_check(q: np.ndarray, dt_s: float, modes, k: int, skip_fraction: float) -> float | None:
     """Logarithmic decrement of the critical mode ``modes[k]``: on each coordinate, the other
     identified modes are fitted (with the critical one) by least squares on their known poles and
     subtracted; the coordinate where the critical mode's part is largest is kept. A clean one-mode
     signal then gives its damping independently of the pencil's estimate (None: too few peaks)."""
-    n0 = int(skip_fraction * q.shape[0])
-    y = q[n0:]
-    t = np.arange(y.shape[0]) * dt_s
-    s_all = [complex(m.decay_rate, 2 * math.pi * m.damped_frequency_hz) for m in modes]
-    basis = np.column_stack([np.ones_like(t)] + [f(np.exp(sk * t)) for sk in s_all for f in (np.real, np.imag)])
-    coef, *_ = np.linalg.lstsq(basis, y, rcond=None)
+    y, basis, coef = _pole_fit(q, dt_s, modes, skip_fraction)
     ck = coef[1 + 2 * k:3 + 2 * k]                          # the critical mode's columns
     part = basis[:, 1 + 2 * k:3 + 2 * k] @ ck
     c = int(np.argmax(np.max(np.abs(part), axis=0)))
@@ -760,13 +766,9 @@ def _critical_mode(problem, samples) -> int:
     q = np.asarray(s.history.q, float)
     if q.ndim != 2 or q.shape[0] < 8 or not s.modes:
         return 0
-    n0 = int(problem.settings.skip_fraction * q.shape[0])
-    t = np.arange(q.shape[0] - n0) * s.dt_s
     modes = tuple(s.modes) + tuple(s.unloaded)
     k = int(np.argmin([abs(m.frequency_hz - s.frequency_hz) for m in modes]))     # the sample's critical mode
-    basis = np.column_stack([np.ones_like(t)] + [f(np.exp(complex(m.decay_rate, 2 * math.pi * m.damped_frequency_hz)
-                                                           * t)) for m in modes for f in (np.real, np.imag)])
-    coef, *_ = np.linalg.lstsq(basis, q[n0:], rcond=None)
+    _, _, coef = _pole_fit(q, s.dt_s, modes, problem.settings.skip_fraction)
     amp = np.hypot(coef[1 + 2 * k], coef[2 + 2 * k]) * np.sqrt(problem.model.generalized_stiffnesses)
     return int(np.argmax(amp)) + 1
 
