@@ -9,6 +9,12 @@ Each is timed ``repeats`` times over ``n`` calls, interleaved, and the fastest r
 times and the exchange fractions of a multiblock iteration (issue 10's performance target:
 under 10 %). Run on an idle machine;
 the thread count is numba's (set NUMBA_NUM_THREADS).
+
+    python benchmarks/bench_multiblock.py [--weight-reuse N]
+
+``--weight-reuse N`` overrides the case's ``interfaces[].weight_reuse`` (760: one set of Akima's
+weights for N exchanges); the calls per repeat are then a multiple of N, so that each average
+holds the same share of exchanges that recompute the weights.
 """
 
 import json
@@ -37,12 +43,17 @@ def _per_call(f, n: int) -> tuple[float, float]:
     return (time.perf_counter() - t0) / n, (time.process_time() - c0) / n
 
 
-def main(n: int = 10, repeats: int = 5) -> dict:
+def main(n: int = 10, repeats: int = 5, weight_reuse: int | None = None) -> dict:
     case, base = load_case(ROOT / "examples" / "tail" / "steady_M090.yaml")
     t0 = time.perf_counter()
     res = prepare(case, base)
     t_prep = time.perf_counter() - t0
     bs = res.solver
+    if weight_reuse is not None:
+        for itf in res.interfaces:
+            itf.weight_reuse = int(weight_reuse)
+    reuse = max(itf.weight_reuse for itf in res.interfaces)
+    n = reuse * -(-n // reuse)
     bs.set_surface_bc(*res.conditions.evaluate())
     sch = TIME_SCHEMES[1]
     for _ in range(3):                       # compile / load every kernel, leave the start state
@@ -79,10 +90,14 @@ def main(n: int = 10, repeats: int = 5) -> dict:
         prepare_s=t_prep,
         **summary(best),
         cpu=summary(cpu),
-        calls_per_repeat=n, repeats=repeats, threads=numba.get_num_threads(),
+        weight_reuse=reuse, calls_per_repeat=n, repeats=repeats, threads=numba.get_num_threads(),
         machine=dict(cpus=os.cpu_count(), load_average=os.getloadavg(), python=sys.version.split()[0],
                      platform=platform.platform()))
 
 
 if __name__ == "__main__":
-    print(json.dumps(main(), indent=2))
+    import argparse
+
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--weight-reuse", type=int, default=None)
+    print(json.dumps(main(weight_reuse=ap.parse_args().weight_reuse), indent=2))

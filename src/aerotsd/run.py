@@ -331,8 +331,9 @@ def _build_interfaces(case: Case, blocks: list[BlockModel]) -> list[Interface]:
     for itf in case.interfaces:
         (ba, fa), (bb, fb) = (f.split(".") for f in itf.faces)
         try:
-            out.append(Interface(by[ba], fa, by[bb], fb, method=itf.methods[0], margin=itf.margin))
-            out.append(Interface(by[bb], fb, by[ba], fa, method=itf.methods[1], margin=itf.margin))
+            kw = dict(margin=itf.margin, weight_reuse=itf.weight_reuse)
+            out.append(Interface(by[ba], fa, by[bb], fb, method=itf.methods[0], **kw))
+            out.append(Interface(by[bb], fb, by[ba], fa, method=itf.methods[1], **kw))
         except InterfaceError as exc:
             raise CaseError(f"interfaces ({' - '.join(itf.faces)}): {exc}") from None
     return out

@@ -95,3 +95,34 @@ def test_call_estimates_only_the_used_nodes_and_is_unchanged():
     zx, zy, zxy = op.derivatives(zd)
     full = op.evaluation @ np.concatenate((zd.ravel(), zx.ravel(), zy.ravel(), zxy.ravel()))
     assert np.abs(op(zd) - full).max() <= 1e-14 * np.ptp(zd)
+
+
+@pytest.mark.parametrize("shape", [(9, 11), (5, 4), (3, 6)])
+def test_reused_weights_match_reference(shape):
+    """``op(z, reuse=True)`` keeps the weights of the last fresh call: on the same data it is the
+    fresh result; on new data it is Akima's mean of the new data's primary estimates with the
+    old data's weights (the NumPy twin with ``weights_from``), and it is linear in the data."""
+    xd, yd, z1 = _grid(*shape, seed=3)
+    z2 = np.random.default_rng(4).standard_normal(z1.shape)
+    rng = np.random.default_rng(5)
+    xt = rng.uniform(xd[0], xd[-1], 300)
+    yt = rng.uniform(yd[0], yd[-1], 300)
+    op = Akima760Operator(xd, yd, xt, yt)
+    fresh = op(z1)
+    assert np.abs(op(z1, reuse=True) - fresh).max() <= RTOL * np.abs(fresh).max()
+    got = op(z2, reuse=True)
+    zx, zy, zxy = R.rg_pdrv(op.x_axis.ext, op.y_axis.ext, op._extended(z2), *shape,
+                            weights_from=op._extended(z1))
+    ref = R.rg_evaluate(xd, yd, z2, zx, zy, zxy, xt, yt)
+    assert np.abs(got - ref).max() <= RTOL * np.abs(ref).max()
+    assert np.abs(got - op(z2)).max() > 1e-3 * np.abs(ref).max()     # the weights do matter
+    op(z1)                                                               # weights of z1 again
+    lin = op(2.0 * z1 - 3.0 * z2, reuse=True)
+    assert np.abs(lin - (2.0 * fresh - 3.0 * op(z2, reuse=True))).max() <= 1e-11 * np.abs(lin).max()
+
+
+def test_reuse_before_any_weights_computes_them():
+    xd, yd, z = _grid(6, 7, seed=6)
+    a = Akima760Operator(xd, yd, [1.0], [0.5])
+    b = Akima760Operator(xd, yd, [1.0], [0.5])
+    assert a(z, reuse=True)[0] == b(z)[0]

@@ -8,6 +8,12 @@ derivative weights ``g[n, 4, 3] = c_k / x_k`` of the Lagrange cubic (primary est
 :data:`FIT_FIELDS`); outputs ``zx, zy, zxy[nx, ny]``.
 The NumPy twin is :func:`aerotsd.interp.reference.rg_pdrv`.
 
+Akima's estimate is a weighted mean of primary estimates that are linear in the data, with
+weights 1/(VOLF DISF) that are not. ``rg_pdrv`` stores the normalised weights of each listed node
+(``wts[m, :]``: 4 for zx, 4 for zy, 16 for zxy, in the order of the usable stencils, see
+:data:`W_ZX`); ``rg_pdrv_reuse`` applies stored weights to new data (primary estimates only: a
+linear map, about a quarter of the time).
+
 ``error_model="numpy"`` throughout: divisions do not test for zero (the inputs are validated and
 every divisor is non-degenerate geometry), which lets LLVM optimise the loops (2-3x on 760).
 """
@@ -25,29 +31,33 @@ _FAST = {"contract", "reassoc", "arcp", "nsz"}
 # (offset 0) and the stencil's three points (k = 1..3), the mean offset xm, sum x_k, sum x_k^2
 # and its inverse
 FIT_FIELDS = ("c1", "c2", "c3", "xm", "s1", "s2", "1/s2")
+# columns of the stored weights: zx in W_ZX:W_ZX+4, zy in W_ZY:W_ZY+4, zxy in W_ZXY:W_ZXY+16
+W_ZX, W_ZY, W_ZXY, N_W = 0, 4, 8, 24
 # Nodes are processed in this many blocks (per-block scratch arrays; enough blocks to balance).
 _BLOCKS = 256
 
 
 @numba.njit(cache=True, error_model="numpy", fastmath=_FAST)
-def _combine(pe, volf, wd, eps, cnt):
+def _combine(pe, volf, wd, eps, cnt, wts, m, base):
     """Akima's weighted mean: weights 1/(VOLF DISF); estimates with VOLF <= EPSLN have infinite
-    weight, and then the result is the plain mean of those alone."""
+    weight, and then the result is the plain mean of those alone. The normalised weights go to
+    ``wts[m, base:base + cnt]``."""
     ninf = 0
-    sinf = 0.0
     sw = 0.0
-    swp = 0.0
     for k in range(cnt):
         if volf[k] <= eps[k]:
             ninf += 1
-            sinf += pe[k]
+        elif ninf == 0:
+            sw += 1.0 / (volf[k] * wd[k])
+    out = 0.0
+    for k in range(cnt):
+        if ninf > 0:
+            w = 1.0 / ninf if volf[k] <= eps[k] else 0.0
         else:
-            w = 1.0 / (volf[k] * wd[k])
-            sw += w
-            swp += w * pe[k]
-    if ninf > 0:
-        return sinf / ninf
-    return swp / sw
+            w = 1.0 / (volf[k] * wd[k] * sw)
+        wts[m, base + k] = w
+        out += w * pe[k]
+    return out
 
 
 @numba.njit(cache=True, error_model="numpy", fastmath=_FAST)
@@ -96,7 +106,7 @@ def _column_stencil_sums(ze, ny, yidx, yoff, yg, sums):
 
 
 @numba.njit(parallel=True, cache=True, error_model="numpy", fastmath=_FAST)
-def rg_pdrv(ze, nx, ny, nodes, xidx, xoff, xg, xfit, yidx, yoff, yg, yfit, zx, zy, zxy, sums):
+def rg_pdrv(ze, nx, ny, nodes, xidx, xoff, xg, xfit, yidx, yoff, yg, yfit, zx, zy, zxy, sums, wts):
     """Estimates ``zx, zy, zxy[nx, ny]`` at the real grid nodes listed in ``nodes[m]`` (flat
     C-order indices i ny + j; other entries of the outputs are not written), akima.md 2.3(a),
     RGPD3P. A node's estimates depend only on the data, not on which other nodes are listed.
@@ -107,7 +117,8 @@ def rg_pdrv(ze, nx, ny, nodes, xidx, xoff, xg, xfit, yidx, yoff, yg, yfit, zx, z
     call, relative to the row's value at the node's column) shifted to z00, so that all sums
     are of local differences and the expanded residual keeps its accuracy. Scalars only in the
     node loop: an array view there costs an atomic reference count that the threads contend for.
-    ``sums[n0x, ny, 4, 4]`` is scratch (kept by the caller: a fresh one each call costs page faults).
+    ``sums[n0x, ny, 4, 4]`` is scratch (kept by the caller: a fresh one each call costs page faults);
+    ``wts[m, N_W]`` receives each node's normalised weights.
     """
     _column_stencil_sums(ze, ny, yidx, yoff, yg, sums)
     nn = nodes.size
@@ -142,7 +153,7 @@ def rg_pdrv(ze, nx, ny, nodes, xidx, xoff, xg, xfit, yidx, yoff, yg, yfit, zx, z
                     ax[s], bx[s] = _first(er[s, 0], er[s, 1], er[s, 2], z00, z1, z2, z3, i, s,
                                           xoff, xg, xfit, pe, volf, wd, eps, cnt)
                     cnt += 1
-            zx[i, j] = _combine(pe, volf, wd, eps, cnt)
+            zx[i, j] = _combine(pe, volf, wd, eps, cnt, wts, m, W_ZX)
             cnt = 0
             for t in range(4):
                 if yidx[j, t, 0] >= 0:
@@ -155,7 +166,7 @@ def rg_pdrv(ze, nx, ny, nodes, xidx, xoff, xg, xfit, yidx, yoff, yg, yfit, zx, z
                     ay[t], by[t] = _first(ec[t, 0], ec[t, 1], ec[t, 2], z00, z1, z2, z3, j, t,
                                           yoff, yg, yfit, pe, volf, wd, eps, cnt)
                     cnt += 1
-            zy[i, j] = _combine(pe, volf, wd, eps, cnt)
+            zy[i, j] = _combine(pe, volf, wd, eps, cnt, wts, m, W_ZY)
             # zxy: the 16 combinations of an x- and a y-stencil (4 x 4 points each). Sums over
             # each stencil's points on the node's row (column) first: (sum e, sum o e, sum e^2)
             for s in range(4):
@@ -230,18 +241,84 @@ def rg_pdrv(ze, nx, ny, nodes, xidx, xoff, xg, xfit, yidx, yoff, yg, yfit, zx, z
                     zsq = szz + rs[s, 2] + cs[t, 2]
                     eps[cnt] = EPSLN_RTOL * (zsq + 2.0 * z00 * zsum + 16.0 * z00 * z00)
                     cnt += 1
-            zxy[i, j] = _combine(pe, volf, wd, eps, cnt)
+            zxy[i, j] = _combine(pe, volf, wd, eps, cnt, wts, m, W_ZXY)
+
+
+@numba.njit(parallel=True, cache=True, error_model="numpy", fastmath=_FAST)
+def _column_primary(ze, ny, yidx, yg, sums):
+    """``sums[r, j, t, 3]`` of :func:`_column_stencil_sums` alone (the y-primary estimates)."""
+    n0x = ze.shape[0]
+    for r in numba.prange(n0x):
+        for j in range(ny):
+            zrj = ze[r, j]
+            for t in range(4):
+                if yidx[j, t, 0] < 0:
+                    continue
+                a4 = 0.0
+                for q in range(3):
+                    a4 += yg[j, t, q] * (ze[r, yidx[j, t, q]] - zrj)
+                sums[r, j, t, 3] = a4
+
+
+@numba.njit(parallel=True, cache=True, error_model="numpy", fastmath=_FAST)
+def rg_pdrv_reuse(ze, nx, ny, nodes, xidx, xg, yidx, yg, zx, zy, zxy, sums, wts):
+    """The estimates of :func:`rg_pdrv` with its stored weights ``wts[m, N_W]`` (from earlier data)
+    applied to the primary estimates of ``ze``: linear in ``ze``; equal to ``rg_pdrv`` when the
+    weights came from the same data."""
+    _column_primary(ze, ny, yidx, yg, sums)
+    nn = nodes.size
+    for m in numba.prange(nn):
+        node = nodes[m]
+        i = node // ny
+        j = node - i * ny
+        z00 = ze[i, j]
+        acc = 0.0
+        cnt = 0
+        for s in range(4):
+            if xidx[i, s, 0] >= 0:
+                pe = 0.0
+                for p in range(3):
+                    pe += xg[i, s, p] * (ze[xidx[i, s, p], j] - z00)
+                acc += wts[m, W_ZX + cnt] * pe
+                cnt += 1
+        zx[i, j] = acc
+        acc = 0.0
+        cnt = 0
+        for t in range(4):
+            if yidx[j, t, 0] >= 0:
+                acc += wts[m, W_ZY + cnt] * sums[i, j, t, 3]
+                cnt += 1
+        zy[i, j] = acc
+        acc = 0.0
+        cnt = 0
+        for s in range(4):
+            if xidx[i, s, 0] < 0:
+                continue
+            for t in range(4):
+                if yidx[j, t, 0] < 0:
+                    continue
+                g0 = sums[i, j, t, 3]
+                est = 0.0
+                for p in range(3):
+                    est += xg[i, s, p] * (sums[xidx[i, s, p], j, t, 3] - g0)
+                acc += wts[m, W_ZXY + cnt] * est
+                cnt += 1
+        zxy[i, j] = acc
 
 
 @numba.njit(parallel=True, cache=True, error_model="numpy", fastmath=_FAST)
 def rg_interpolate(ze, nx, ny, nodes, xidx, xoff, xg, xfit, yidx, yoff, yg, yfit,
-                   ix, wvx, wdx, iy, wvy, wdy, out, zx, zy, zxy, sums):
-    """TOMS 760 values ``out[m]`` at fixed targets: the estimates at ``nodes`` (:func:`rg_pdrv`),
-    then the bicubic Hermite form of each target's cell, from its corner indices ``ix, iy[m, 2]``
-    and 1-D value and derivative weights ``wv, wd[m, 2]`` per axis (akima.md 2.3(b)). One kernel:
-    no serial NumPy work between the parallel regions. ``zx, zy, zxy[nx, ny]`` (zero outside
-    ``nodes``) and ``sums`` are the caller's scratch."""
-    rg_pdrv(ze, nx, ny, nodes, xidx, xoff, xg, xfit, yidx, yoff, yg, yfit, zx, zy, zxy, sums)
+                   ix, wvx, wdx, iy, wvy, wdy, out, zx, zy, zxy, sums, wts, reuse):
+    """TOMS 760 values ``out[m]`` at fixed targets: the estimates at ``nodes`` (:func:`rg_pdrv`,
+    or with ``reuse`` :func:`rg_pdrv_reuse` on the weights in ``wts``), then the bicubic Hermite
+    form of each target's cell, from its corner indices ``ix, iy[m, 2]`` and 1-D value and
+    derivative weights ``wv, wd[m, 2]`` per axis (akima.md 2.3(b)). One kernel: no serial NumPy
+    work between the parallel regions. ``zx, zy, zxy[nx, ny]`` (zero outside ``nodes``),
+    ``sums`` and ``wts[nodes.size, N_W]`` are the caller's scratch."""
+    if reuse:
+        rg_pdrv_reuse(ze, nx, ny, nodes, xidx, xg, yidx, yg, zx, zy, zxy, sums, wts)
+    else:
+        rg_pdrv(ze, nx, ny, nodes, xidx, xoff, xg, xfit, yidx, yoff, yg, yfit, zx, zy, zxy, sums, wts)
     for m in numba.prange(out.size):
         acc = 0.0
         for a in range(2):

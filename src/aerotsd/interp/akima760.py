@@ -26,7 +26,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
-from ._akima760_kernels import rg_interpolate, rg_pdrv
+from ._akima760_kernels import N_W, rg_interpolate, rg_pdrv
 from .validation import (
     InterpolationInputError,
     as_vector,
@@ -134,6 +134,12 @@ class Akima760Operator:
     at least 2 each); targets ``xi, yi`` of any equal shape.  ``op(zd)`` with
     ``zd[nx, ny] = z(xd[i], yd[j])`` returns the values shaped like ``xi``.  ``evaluation`` is the
     sparse (m, 4 nx ny) matrix acting on the stacked, C-ordered (z, zx, zy, zxy).
+
+    ``op(zd, reuse=True)`` keeps the data-dependent weights of Akima's derivative estimates from
+    the last call without ``reuse`` (akima.md 2.3(a): each estimate is a weighted mean of primary
+    estimates, weights 1/(VOLF DISF) computed from the data) and applies them to the primary
+    estimates of ``zd``: a linear map of ``zd``, the same values as ``op(zd)`` when ``zd`` is the
+    data the weights came from, and about a quarter of the time.
     """
 
     def __init__(self, xd, yd, xi, yi):
@@ -166,7 +172,8 @@ class Akima760Operator:
         self._all = np.arange(nn, dtype=np.int64)
         # scratch of the compiled call: estimates (zero at unused nodes) and column-stencil sums
         self._scratch = (np.zeros((nx, ny)), np.zeros((nx, ny)), np.zeros((nx, ny)),
-                         np.empty((max(4, nx), ny, 4, 4)))
+                         np.empty((max(4, nx), ny, 4, 4)), np.zeros((self.used.size, N_W)))
+        self.weights_set = False     # a call without reuse has stored the weights
 
     @property
     def grid_shape(self) -> tuple[int, int]:
@@ -208,18 +215,21 @@ class Akima760Operator:
         zxy = np.zeros((nx, ny))
         ax, ay = self.x_axis, self.y_axis
         rg_pdrv(ze, nx, ny, nodes, ax.idx, ax.off, ax.g, ax.fit, ay.idx, ay.off, ay.g, ay.fit, zx, zy, zxy,
-                self._scratch[3])
+                self._scratch[3], np.empty((nodes.size, N_W)))
         return zx, zy, zxy
 
-    def __call__(self, zd) -> np.ndarray:
+    def __call__(self, zd, reuse: bool = False) -> np.ndarray:
         """Values at the targets; the same as ``evaluation`` applied to the stacked (z, zx, zy,
-        zxy), in one compiled kernel."""
+        zxy), in one compiled kernel. ``reuse``: with the weights of the last call without it
+        (the first call computes them in any case)."""
         z = self._check_zd(zd)
         nx, ny = self.grid_shape
         ax, ay = self.x_axis, self.y_axis
         out = np.empty(self.xt.size)
+        reuse = bool(reuse and self.weights_set)
         rg_interpolate(self._extended(z), nx, ny, self.used, ax.idx, ax.off, ax.g, ax.fit,
-                       ay.idx, ay.off, ay.g, ay.fit, *self._hermite, out, *self._scratch)
+                       ay.idx, ay.off, ay.g, ay.fit, *self._hermite, out, *self._scratch, reuse)
+        self.weights_set = True
         return out.reshape(self.shape)
 
 

@@ -280,22 +280,40 @@ def evaluate(tri, kind, index, z, d, xt, yt):
 # ---------------------------------------------------------------------------------------------
 
 
-def _combine(estimates, eps_rtol=1e-12):
-    """Akima's weighted mean of (estimate, VOLF, DISF, sum z^2) tuples."""
-    inf = [pe for pe, vf, df, sz in estimates if vf <= eps_rtol * sz]
-    if inf:
-        return float(np.mean(inf))
+def _combine(estimates, eps_rtol=1e-12, values=None):
+    """Akima's weighted mean of (estimate, VOLF, DISF, sum z^2) tuples; ``values``: primary
+    estimates (of other data) to average with these tuples' weights instead."""
+    pes = np.array([pe for pe, *_ in estimates] if values is None else values)
+    inf = [vf <= eps_rtol * sz for _, vf, _, sz in estimates]
+    if any(inf):
+        return float(np.mean(pes[np.array(inf)]))
     w = np.array([1.0 / (vf * df) for _, vf, df, _ in estimates])
-    return float(np.dot(w, [pe for pe, *_ in estimates]) / w.sum())
+    return float(np.dot(w, pes) / w.sum())
 
 
-def rg_pdrv(xe, ye, ze, nx, ny):
+def rg_pdrv(xe, ye, ze, nx, ny, weights_from=None):
     """TOMS 760 estimates ``zx, zy, zxy[nx, ny]`` on the (supplemented) grid ``xe, ye, ze``,
-    each primary estimate as the derivative of an exact polynomial fit."""
+    each primary estimate as the derivative of an exact polynomial fit. ``weights_from``: data
+    (shaped as ``ze``) whose fits give the weights; the primary estimates are still those of ``ze``."""
+    if weights_from is not None:
+        fits = _rg_fits(xe, ye, np.asarray(weights_from, float), nx, ny)
+        prim = _rg_fits(xe, ye, ze, nx, ny)
+        out = [np.empty((nx, ny)) for _ in range(3)]
+        for (i, j), ests in fits.items():
+            for k in range(3):
+                out[k][i, j] = _combine(ests[k], values=[e[0] for e in prim[i, j][k]])
+        return tuple(out)
+    out = [np.empty((nx, ny)) for _ in range(3)]
+    for (i, j), ests in _rg_fits(xe, ye, ze, nx, ny).items():
+        for k in range(3):
+            out[k][i, j] = _combine(ests[k])
+    return tuple(out)
+
+
+def _rg_fits(xe, ye, ze, nx, ny):
+    """{(i, j): (zx, zy, zxy tuples of (primary estimate, VOLF, DISF, sum z^2) per stencil)}."""
     stencils = [(-3, -2, -1), (-2, -1, 1), (-1, 1, 2), (1, 2, 3)]
-    zx = np.empty((nx, ny))
-    zy = np.empty((nx, ny))
-    zxy = np.empty((nx, ny))
+    res = {}
 
     def usable(i, n0):
         return [[i] + [i + o for o in s] for s in stencils if all(0 <= i + o < n0 for o in s)]
@@ -317,8 +335,6 @@ def rg_pdrv(xe, ye, ze, nx, ny):
                 b, a = np.polyfit(t, f, 1)
                 lines_y.append((a, b))
                 ey.append((cubic[2], np.sum((f - a - b * t) ** 2), np.sum(t ** 2), np.sum(f ** 2)))
-            zx[i, j] = _combine(ex)
-            zy[i, j] = _combine(ey)
             exy = []
             for sx, (axx, bxx) in zip(xsets, lines_x):
                 for sy, (ayy, byy) in zip(ysets, lines_y):
@@ -333,11 +349,11 @@ def rg_pdrv(xe, ye, ze, nx, ny):
                     X, Y = np.meshgrid(tx, ty, indexing="ij")
                     b11 = (np.sum(X * Y * f) - b00 * np.sum(X * Y) - bxx * np.sum(X * X * Y)
                            - byy * np.sum(X * Y * Y)) / np.sum(X * X * Y * Y)
-                    res = f - b00 - bxx * X - byy * Y - b11 * X * Y
-                    exy.append((pe, np.sum(res ** 2), np.sum(tx ** 2) * np.sum(ty ** 2),
+                    res_ = f - b00 - bxx * X - byy * Y - b11 * X * Y
+                    exy.append((pe, np.sum(res_ ** 2), np.sum(tx ** 2) * np.sum(ty ** 2),
                                 np.sum(f ** 2)))
-            zxy[i, j] = _combine(exy)
-    return zx, zy, zxy
+            res[i, j] = (ex, ey, exy)
+    return res
 
 
 def rg_evaluate(xd, yd, z, zx, zy, zxy, xt, yt):

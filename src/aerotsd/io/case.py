@@ -173,6 +173,12 @@ class InterfaceSpec(_Model):
                                       "rectangular donor plane, else 526")
     margin: int = Field(1, ge=0, le=5, description="receivers must lie this many donor cells inside the "
                                                    "donor plane; outside, the face is far field")
+    weight_reuse: int = Field(12, ge=1, le=100, description="760 ghost planes: exchanges that use one set of "
+                              "Akima's data-dependent derivative weights, recomputed at the first exchange of "
+                              "every time step and then every weight_reuse exchanges (1: the method as "
+                              "published at every exchange). In between the exchange is linear in the donor "
+                              "values and about four times cheaper; a converged steady state is the same, a "
+                              "forced response changes by about 2e-4 (tests/verification/test_weight_reuse.py)")
 
     @field_validator("faces")
     @classmethod

@@ -57,6 +57,8 @@ class BlockSet:
     def begin_step(self) -> None:
         for b in self.blocks:
             b.begin_step()
+        for itf in self.interfaces:
+            itf.begin_step()
 
     def reset_history(self) -> None:
         for b in self.blocks:

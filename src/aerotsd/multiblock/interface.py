@@ -196,8 +196,10 @@ class PlaneTransfer:
             return float(np.abs(self.operator.matrix).sum(axis=1).max()) if self.mask.any() else 0.0
         return float("nan")
 
-    def __call__(self, values: np.ndarray) -> np.ndarray:
-        """Ghost values [shape]; NaN where a receiver is not covered."""
+    def __call__(self, values: np.ndarray, reuse: bool = False) -> np.ndarray:
+        """Ghost values [shape]; NaN where a receiver is not covered. ``reuse`` (760): with the
+        data-dependent weights of the last call without it (:class:`Akima760Operator`); the
+        526 transfer is linear and ignores it."""
         z = np.asarray(values, float)
         out = np.full(self.shape, np.nan)
         if not self.mask.any():
@@ -205,7 +207,7 @@ class PlaneTransfer:
         if self.method == "akima760":
             zz = z[::-1] if self.flip[0] else z
             zz = zz[:, ::-1] if self.flip[1] else zz
-            out[self.mask] = np.asarray(self.operator(np.ascontiguousarray(zz))).ravel()
+            out[self.mask] = np.asarray(self.operator(np.ascontiguousarray(zz), reuse=reuse)).ravel()
         else:
             out[self.mask] = self.operator(z.ravel())
         return out
@@ -441,12 +443,19 @@ class Interface:
     """Fill ``receiver``'s ghost plane on ``face`` from ``donor``'s nodes next to ``donor_face``.
 
     Both faces must lie in one global plane and face each other. ``method``: auto (760 for a
-    rectangular donor plane, else 526), akima760 or akima526.
+    rectangular donor plane, else 526), akima760 or akima526. ``weight_reuse`` (760): exchanges
+    that use one set of Akima's data-dependent weights, recomputed at the first exchange after
+    :meth:`begin_step` and every ``weight_reuse`` exchanges (1: the method as published at every
+    exchange). In between the exchange is linear in the donor values; a converged steady state
+    has the same ghost plane either way (the weights are then those of the final data).
     """
 
     def __init__(self, receiver, face: str, donor, donor_face: str, method: str = "auto", margin: int = 1,
-                 ncp: int = 4):
+                 ncp: int = 4, weight_reuse: int = 12):
         self.receiver, self.face, self.donor, self.donor_face = receiver, face, donor, donor_face
+        if int(weight_reuse) < 1:
+            raise InterfaceError(f"interface {receiver.name}.{face}: weight_reuse must be >= 1, got {weight_reuse}")
+        self.weight_reuse, self._since = int(weight_reuse), 0
         where = f"interface {receiver.name}.{face} <- {donor.name}.{donor_face}"
         nr, nd = outward_normal(receiver, face), outward_normal(donor, donor_face)
         if not np.allclose(nr, -nd, atol=1e-12):
@@ -505,6 +514,12 @@ class Interface:
             a = np.concatenate((a, rows) if hi else (rows, a), axis=pos)
         return a
 
+    def begin_step(self) -> None:
+        """A new time step: the next exchange recomputes the 760 weights."""
+        self._since = 0
+
     def exchange(self) -> None:
-        new = self.transfer(self._extend(face_values(self.donor, self.donor_face)))
+        reuse = 0 < self._since < self.weight_reuse
+        self._since = self._since + 1 if reuse else 1
+        new = self.transfer(self._extend(face_values(self.donor, self.donor_face)), reuse=reuse)
         self.receiver.set_ghost(self.face, new, self.transfer.mask)
