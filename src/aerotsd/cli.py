@@ -233,7 +233,7 @@ def build_parser() -> argparse.ArgumentParser:
     fl.add_argument("-o", "--output", help="output folder (default: a folder named after the case)")
     fl.add_argument("--mach", type=float, nargs="+", help="run only these Mach numbers of the case")
     fl.add_argument("--models", nargs="+", metavar="NAME", help="run only these models of a case with models")
-    fl.add_argument("--workers", type=int, default=1, help="Mach points in parallel processes")
+    fl.add_argument("--workers", type=int, default=1, help="flutter points (of every model) in parallel processes")
     fl.add_argument("--resume", action="store_true",
                     help="reuse the responses an earlier (interrupted) run of the same case saved in "
                          "OUTDIR/checkpoints: finished points are kept, saved responses replayed")

@@ -17,6 +17,7 @@ first bit for bit (the search and --resume rely on it).
 import sys
 from pathlib import Path
 
+import h5py
 import numpy as np
 import pytest
 import yaml
@@ -109,7 +110,9 @@ def yaml_case(path):
 def test_tail_flutter_command_writes_both_models(tmp_path):
     """`aerotsd flutter flutter.yaml -o OUT --mach 0.9` on the coarse copy: two responses per model
     (one bracket step), then the outputs of each model in its folder (the search stops without a
-    zero crossing on these rigid modes: exit status 3, the points written as failed)."""
+    zero crossing on these rigid modes: exit status 3, the points written as failed). With
+    `--workers 2` the two models' points run side by side, one task per model and Mach number in
+    spawned processes, and give the same points to the last bit."""
     from test_aeroelastic_parts import _pivot, rigid_modes
 
     from aerotsd.cli import main
@@ -136,6 +139,16 @@ def test_tail_flutter_command_writes_both_models(tmp_path):
 
     rows = list(csv.DictReader((tmp_path / "out" / "comparison.csv").open()))
     assert [r["model"] for r in rows] == ["combined", "ht_only"] and (tmp_path / "out" / "comparison.png").is_file()
+    rc2 = main(["flutter", str(path), "-o", str(tmp_path / "out2"), "--mach", "0.9", "-q", "--workers", "2"])
+    assert rc2 == rc
+    for m in ("combined", "ht_only"):
+        a = read_boundary_csv(tmp_path / "out" / m / "flutter_boundary.csv")[0]
+        b = read_boundary_csv(tmp_path / "out2" / m / "flutter_boundary.csv")[0]
+        assert a["status"] == b["status"] and a["n_samples"] == b["n_samples"]
+        assert (tmp_path / "out2" / m / "checkpoints" / "M0.900.h5").is_file()
+        with h5py.File(tmp_path / "out" / m / "flutter.h5") as f1, h5py.File(tmp_path / "out2" / m / "flutter.h5") as f2:
+            for k in f1["M0.900"]:
+                assert np.array_equal(f1["M0.900"][k]["q"][()], f2["M0.900"][k]["q"][()]), (m, k)
 
 
 def test_tail_flutter_case_errors_name_the_field(tmp_path):

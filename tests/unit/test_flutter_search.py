@@ -53,6 +53,22 @@ def test_zero_crossing_bracket_limit_and_failure():
         find_zero_crossing(lambda v: math.nan if v > 120 else 0.01, 100.0, growth=1.3)
 
 
+
+def test_zero_crossing_bracket_steps_past_a_far_secant_zero():
+    # damping falling slowly from 200 m/s down to its root at 77 m/s (as the combined tail at
+    # M = 0.95): geometric steps of 1.1 need 11 to cross it (200 / 1.1^11 = 70.1), more than
+    # max_bracket = 8; aiming at the secant's zero, at most 1.1^2 per step, crosses in 6. The first
+    # step is always the growth factor; the linear function's root comes out exact
+    f = lambda v: (77.0 - v) / 1000.0                              # noqa: E731
+    root, ev = find_zero_crossing(f, 200.0, growth=1.1, max_bracket=8)
+    xs = [x for x, _ in ev]
+    assert xs[1] == pytest.approx(200.0 / 1.1)
+    ratios = [xs[i] / xs[i + 1] for i in range(len(xs) - 1)]
+    assert all(1.1 - 1e-12 <= r <= 1.21 + 1e-12 for r in ratios[:6])
+    bracket = next(i for i, (_, fx) in enumerate(ev) if fx > 0.0)
+    assert bracket == 6                                          # 6 steps, against 11
+    assert root == pytest.approx(77.0, rel=1e-12)
+
 def _mode(f, z, a=1.0):
     w = 2 * math.pi * f
     return IdentifiedMode(frequency_hz=f, omega_rad_s=w, damped_frequency_hz=f, damping_ratio=z, decay_rate=-z * w,
@@ -398,6 +414,37 @@ def test_tracked_root_finds_the_mode_passed_over_when_stable():
     assert v == pytest.approx(310.0, rel=1e-12)
     assert f == pytest.approx(13.68 + (0.22 / 3.0), rel=1e-12)
 
+
+
+def test_find_flutter_takes_the_less_damped_of_two_coalescing_modes(monkeypatch):
+    # two modes 0.1-0.3 Hz apart near the flutter frequency (as the combined tail's 22.6 and 22.7
+    # Hz modes at M = 0.85): A goes unstable at V0 = 300 m/s (zeta linear in V, its frequency
+    # falling with V), B stays at 22.57 Hz, zeta 0.05. On the stable side B is the nearer in
+    # frequency to A's unstable frequency; interpolating B's damping put the root 3.7 m/s too high
+    # and kept the regula falsi on one side. Taking the less damped of the modes within 2 % finds
+    # A: the root is exact (A is linear) and the search stops at its fourth response
+    from types import SimpleNamespace
+
+    import aerotsd.flutter.search as S
+
+    v0 = 300.0
+
+    def fake(problem, v, log=None, **kw):
+        modes = (_mode(22.59 + 0.015 * (v0 - v), 0.004 * (v0 - v)), _mode(22.57, 0.05))
+        crit = min(modes, key=lambda m: m.damping_ratio)
+        return DampingSample(v, crit.damping_ratio, crit.frequency_hz, modes=modes)
+
+    monkeypatch.setattr(S, "response_damping", fake)
+    prob = SimpleNamespace(mach=0.85, density=1.225, mass_ratio=None, steady_wall_time_s=0.0, c_ref=1.6,
+                           model=SimpleNamespace(damping_ratios=np.zeros(2)))
+    fp = S.find_flutter(prob, 280.0, growth=1.1)
+    assert fp.flutter_speed_m_s == pytest.approx(v0, rel=1e-10)
+    assert fp.flutter_frequency_hz == pytest.approx(22.59, rel=1e-10)
+    assert len(fp.samples) == 4
+    s1 = DampingSample(297.0, 0.012, 22.635, modes=(_mode(22.635, 0.012), _mode(22.57, 0.05)))
+    s2 = DampingSample(308.0, -0.032, 22.47, modes=(_mode(22.47, -0.032), _mode(22.57, 0.05)))
+    assert _tracked_root([s1, s2])[0] == pytest.approx(v0, rel=1e-10)
+    assert _tracked_root([s1, s2], ambiguity=0.0)[0] == pytest.approx(297.0 + 11.0 * 0.05 / 0.082, rel=1e-10)
 
 # ---- results files and checkpoints ------------------------------------------------------------
 

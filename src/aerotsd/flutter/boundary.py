@@ -336,8 +336,9 @@ def _collect(points, futures) -> list[FlutterPoint]:
     return results
 
 
-def _run_on_cluster(scheduler: str, case, base_dir, points, model, outdir, verbose, resume) -> list[FlutterPoint]:
-    """Each point as one task on a Dask cluster (``distributed``); results come back to this process."""
+def _run_on_cluster(scheduler: str, tasks, base_dir, verbose, resume) -> list[FlutterPoint]:
+    """Each task (case, point, model, checkpoint) as one Dask task (``distributed``); results come
+    back to this process."""
     try:
         from distributed import Client
     except ImportError as exc:
@@ -353,9 +354,9 @@ def _run_on_cluster(scheduler: str, case, base_dir, points, model, outdir, verbo
         if verbose:
             print(f"Dask scheduler {scheduler}: {len(client.scheduler_info().get('workers', {}))} worker(s); "
                   "the points' logs go to the workers' output", flush=True)
-        futs = [client.submit(solve_point, case, base_dir, p, model, verbose=verbose,
-                              checkpoint=checkpoint_path(outdir, p.mach), resume=resume, pure=False) for p in points]
-        return _collect(points, futs)
+        futs = [client.submit(solve_point, c, base_dir, p, model, verbose=verbose, checkpoint=ck, resume=resume,
+                              pure=False) for c, p, model, ck in tasks]
+        return _collect([t[1] for t in tasks], futs)
 
 
 def run_flutter_case(case, base_dir, outdir, *, mach: list[float] | None = None, workers: int = 1,
@@ -368,49 +369,63 @@ def run_flutter_case(case, base_dir, outdir, *, mach: list[float] | None = None,
     Dask scheduler (``tcp://host:8786``): the points run as tasks on its workers instead of local
     processes (``workers`` is then unused; case, structure files and ``outdir`` must be at the same
     paths on the workers, e.g. a shared file system, for checkpoints to be kept). A case with
-    ``models`` runs each model in turn into ``outdir/<model name>/`` and returns all their points.
+    ``models`` writes each model into ``outdir/<model name>/`` and returns all their points; the
+    points of all models share the workers (one task per model and Mach number).
     """
-    if case.models is not None:            # several models of one structure: one after the other
-        out = []
-        for name, mc in case.model_cases():
-            out += run_flutter_case(mc, base_dir, Path(outdir) / name, mach=mach, workers=workers, verbose=verbose,
-                                    resume=resume, scheduler=scheduler, progress=progress)
-        from .compare import compare_models
-
-        files = compare_models(outdir, [m.name for m in case.models], title=case.output.title or case.name)
-        if verbose:
-            print("wrote " + ", ".join(str(f) for f in files), flush=True)
-        return out
-    points = case.resolved_points(mach)
-    model = load_structure(case.structure, base_dir)
-    for msg in check_time_steps(case, model, points):      # also when quiet: before any work
-        print(f"warning: {msg}", file=sys.stderr, flush=True)
-    outdir = Path(outdir)
-    outdir.mkdir(parents=True, exist_ok=True)
-    workers = max(1, min(int(workers), len(points)))
+    runs = ([(mc, Path(outdir) / name) for name, mc in case.model_cases()] if case.models is not None
+            else [(case, Path(outdir))])
+    tasks, plan = [], []
+    for c, od in runs:
+        points = c.resolved_points(mach)
+        model = load_structure(c.structure, base_dir)
+        for msg in check_time_steps(c, model, points):      # also when quiet: before any work
+            print(f"warning: {msg}", file=sys.stderr, flush=True)
+        od.mkdir(parents=True, exist_ok=True)
+        plan.append((c, od, len(points)))
+        tasks += [(c, p, model, checkpoint_path(od, p.mach)) for p in points]
+    workers = max(1, min(int(workers), len(tasks)))
     threads = max(1, (os.cpu_count() or 1) // workers)
     if workers == 1:
         import numba
 
         threads = numba.get_num_threads()       # in this process: as configured (NUMBA_NUM_THREADS)
     if verbose:
-        print(f"flutter case '{case.name}': {len(points)} point(s), {model.n_modes} modes "
-              f"({', '.join(f'{v:.2f}' for v in model.frequencies_hz)} Hz), g = {case.structure.structural_g}; "
-              + (f"Dask scheduler {scheduler}" if scheduler else f"{workers} worker(s) x {threads} thread(s)"),
-              flush=True)
+        for c, _, n in plan:
+            model = next(t[2] for t in tasks if t[0] is c) if n else None
+            modes = "" if model is None else (f", {model.n_modes} modes "
+                                              f"({', '.join(f'{v:.2f}' for v in model.frequencies_hz)} Hz)")
+            print(f"flutter case '{c.name}': {n} point(s){modes}, g = {c.structure.structural_g}; "
+                  + (f"Dask scheduler {scheduler}" if scheduler else f"{workers} worker(s) x {threads} thread(s)"),
+                  flush=True)
     if scheduler is not None:
-        results = _run_on_cluster(scheduler, case, base_dir, points, model, outdir, verbose, resume)
+        results = _run_on_cluster(scheduler, tasks, base_dir, verbose, resume)
     elif workers == 1:
         from ..progress import SILENT
 
-        track = (progress or SILENT).track(points, "flutter points", unit="Mach points", note=lambda p: f"M {p.mach:.3f}")
-        results = [solve_point(case, base_dir, p, model, verbose=verbose, checkpoint=checkpoint_path(outdir, p.mach),
-                               resume=resume, progress=progress) for p in track]
+        track = (progress or SILENT).track(tasks, "flutter points", unit="Mach points", note=lambda t: f"M {t[1].mach:.3f}")
+        results = [solve_point(c, base_dir, p, model, verbose=verbose, checkpoint=ck, resume=resume, progress=progress)
+                   for c, p, model, ck in track]
     else:
         with worker_pool(workers) as ex:
-            futs = [ex.submit(solve_point, case, base_dir, p, model, threads=threads, verbose=verbose,
-                              checkpoint=checkpoint_path(outdir, p.mach), resume=resume) for p in points]
-            results = _collect(points, futs)
+            futs = [ex.submit(solve_point, c, base_dir, p, model, threads=threads, verbose=verbose, checkpoint=ck,
+                              resume=resume) for c, p, model, ck in tasks]
+            results = _collect([t[1] for t in tasks], futs)
+    out, k = [], 0
+    for c, od, n in plan:
+        _write_outputs(c, results[k:k + n], od)
+        out += results[k:k + n]
+        k += n
+    if case.models is not None:
+        from .compare import compare_models
+
+        files = compare_models(outdir, [m.name for m in case.models], title=case.output.title or case.name)
+        if verbose:
+            print("wrote " + ", ".join(str(f) for f in files), flush=True)
+    return out
+
+
+def _write_outputs(case, results, outdir) -> None:
+    """flutter_boundary.csv, flutter.h5 and the plots of one case's points."""
     experiment = case.experiment_rows()
     write_boundary_csv(results, outdir / "flutter_boundary.csv", experiment)
     write_flutter_h5(results, outdir / "flutter.h5", case)
@@ -422,4 +437,3 @@ def run_flutter_case(case, base_dir, outdir, *, mach: list[float] | None = None,
                 plot_damping(p, outdir / f"damping_M{p.mach:.3f}.png")
         plot_boundary(results, outdir / "flutter_boundary.png", experiment=experiment,
                       experiment_label=case.flutter.experiment_label, title=case.output.title or case.name)
-    return results

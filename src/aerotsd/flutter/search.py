@@ -612,8 +612,9 @@ def find_zero_crossing(func, x_guess: float, *, growth: float = 1.1, max_bracket
     """Zero of a function positive below and negative above its root (damping versus speed).
 
     ``func(x) -> float`` (NaN for a failed evaluation). Bracket: from ``x_guess`` step
-    geometrically by ``growth`` upwards while func > 0 (downwards while func < 0), at most
-    ``max_bracket`` steps. Refinement: regula falsi with the Illinois modification on the
+    geometrically by ``growth`` upwards while func > 0 (downwards while func < 0), by up to
+    growth^2 where the secant through the last two points puts the zero further
+    (:func:`_bracket_step`), at most ``max_bracket`` steps. Refinement: regula falsi with the Illinois modification on the
     bracket until the new value has |func| < ``f_tol`` or the bracket is narrower than
     ``x_rtol`` (relative). The root returned is the linear interpolation between the two
     closest evaluations of opposite sign.
@@ -637,14 +638,15 @@ def find_zero_crossing(func, x_guess: float, *, growth: float = 1.1, max_bracket
     if fa == 0.0:
         return a, evals
     up = fa > 0.0
+    prev = None
     for _ in range(max_bracket):
-        b = a * growth if up else a / growth
+        b = _bracket_step(a, fa, prev, growth, up)
         if b <= x_min:
             raise FlutterSearchError(f"no zero crossing above {x_min:.6g}", evals)
         fb = ev(b)
         if (fb > 0.0) != (fa > 0.0) or fb == 0.0:
             break
-        a, fa = b, fb
+        prev, (a, fa) = (a, fa), (b, fb)
     else:
         lo, hi = sorted((x_guess, a))
         raise FlutterSearchError(f"no zero crossing between {lo:.6g} and {hi:.6g} after {max_bracket} steps "
@@ -682,6 +684,21 @@ def find_zero_crossing(func, x_guess: float, *, growth: float = 1.1, max_bracket
     return _interpolated_root(evals), evals
 
 
+def _bracket_step(a: float, fa: float, prev, growth: float, up: bool, overshoot: float = 1.25) -> float:
+    """Next point of the bracket expansion from ``a`` (up or down). A step of ``growth``; after two
+    evaluations of one sign whose |f| falls (``prev`` = (x, f) before a), the step aims past the
+    secant's zero (``overshoot`` times its distance, in log x), between growth and growth^2: a
+    damping that falls slowly far from its root is bracketed in fewer responses (the combined tail
+    at M = 0.95, unstable from 200 m/s down to its root near 77 m/s: 6 steps instead of 11)."""
+    lg = math.log(growth)
+    step = lg
+    if prev is not None and abs(fa) < abs(prev[1]) and fa != prev[1]:
+        xs = a - fa * (a - prev[0]) / (fa - prev[1])
+        if xs > 0.0 and (xs > a) == up:
+            step = min(max(overshoot * abs(math.log(xs / a)), lg), 2.0 * lg)
+    return a * math.exp(step if up else -step)
+
+
 def _interpolated_root(evals, values=None):
     """Zero of the linear interpolant between the closest pair of opposite-sign evaluations;
     ``values`` (same order) are interpolated at it too. Returns root or (root, value)."""
@@ -705,30 +722,39 @@ def _interpolated_root(evals, values=None):
     return float(x), float(v[i] + w * (v[j] - v[i]))
 
 
-def _tracked_mode(stable: DampingSample, unstable: DampingSample, match: float = 0.25):
+def _tracked_mode(stable: DampingSample, unstable: DampingSample, match: float = 0.25,
+                  ambiguity: float = 0.02):
     """(damping, frequency) in ``stable`` of the mode nearest in frequency (within ``match``,
     relative) to the critical mode of ``unstable`` (among its modes and those passed over as
-    unloaded); its critical mode if none is that near."""
+    unloaded); its critical mode if none is that near.
+
+    Modes within ``ambiguity`` (relative to the unstable frequency) of that nearest one, as two
+    modes about to coalesce are, cannot be told apart by frequency: the least damped of them is
+    taken (the one going unstable, or the conservative choice: the root comes out nearer the
+    stable sample). (M = 0.85, combined tail: 22.57 Hz at +0.051 and 22.74 Hz at +0.008 at 165.3
+    m/s against 22.59 Hz going unstable at 169.2; the nearer in frequency is the branch moving
+    away, whose damping kept the regula falsi on one side of the root for three responses.)"""
     fu = unstable.frequency_hz
     near = [m for m in tuple(stable.modes) + tuple(stable.unloaded)       # the unstable mode may have been
             if m.damping_ratio > 0.0 and abs(m.frequency_hz - fu) <= match * fu]   # passed over when stable
     if not near:
         return stable.damping_ratio, stable.frequency_hz
-    m = min(near, key=lambda m: abs(m.frequency_hz - fu))
+    d0 = min(abs(m.frequency_hz - fu) for m in near)
+    m = min((m for m in near if abs(m.frequency_hz - fu) <= d0 + ambiguity * fu), key=lambda m: m.damping_ratio)
     return m.damping_ratio, m.frequency_hz
 
 
-def _tracked_damping(stable: DampingSample, unstable: DampingSample) -> float:
-    return _tracked_mode(stable, unstable)[0]
+def _tracked_damping(stable: DampingSample, unstable: DampingSample, **kw) -> float:
+    return _tracked_mode(stable, unstable, **kw)[0]
 
 
-def _tracked_root(samples, match: float = 0.25, key=lambda s: s.velocity) -> tuple[float, float]:
+def _tracked_root(samples, match: float = 0.25, key=lambda s: s.velocity, **kw) -> tuple[float, float]:
     """Flutter speed (``key``: the search variable) and frequency between the closest stable /
     unstable pair of samples.
 
     The critical mode can differ between the two (another mode least damped below flutter): on
-    the stable side the mode nearest in frequency (within ``match``, relative) to the unstable
-    sample's critical mode is used, so that one mode's damping and frequency are interpolated.
+    the stable side the mode going unstable is found by :func:`_tracked_mode` (``kw``: its
+    ambiguity), so that one mode's damping and frequency are interpolated.
     """
     ok = [s for s in samples if math.isfinite(s.damping_ratio)]
     pos = [s for s in ok if s.damping_ratio > 0.0]
@@ -736,7 +762,7 @@ def _tracked_root(samples, match: float = 0.25, key=lambda s: s.velocity) -> tup
     if not pos or not neg:
         raise FlutterSearchError("no pair of responses of opposite damping sign", samples)
     a, b = min(((p, n) for p in pos for n in neg), key=lambda pn: abs(key(pn[0]) - key(pn[1])))
-    za, fa = _tracked_mode(a, b, match)
+    za, fa = _tracked_mode(a, b, match, **kw)
     w = za / (za - b.damping_ratio)
     return key(a) + w * (key(b) - key(a)), fa + w * (b.frequency_hz - fa)
 
