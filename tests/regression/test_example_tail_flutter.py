@@ -112,7 +112,9 @@ def test_tail_flutter_command_writes_both_models(tmp_path):
     (one bracket step), then the outputs of each model in its folder (the search stops without a
     zero crossing on these rigid modes: exit status 3, the points written as failed). With
     `--workers 2` the two models' points run side by side, one task per model and Mach number in
-    spawned processes, and give the same points to the last bit."""
+    spawned processes, and give the same responses to round-off: bit for bit when the numba cache
+    is warm, within 1e-15 of the peak when the parent compiled the kernels in this run and the
+    workers loaded them (measured; the bound is 1e-12)."""
     from test_aeroelastic_parts import _pivot, rigid_modes
 
     from aerotsd.cli import main
@@ -148,7 +150,8 @@ def test_tail_flutter_command_writes_both_models(tmp_path):
         assert (tmp_path / "out2" / m / "checkpoints" / "M0.900.h5").is_file()
         with h5py.File(tmp_path / "out" / m / "flutter.h5") as f1, h5py.File(tmp_path / "out2" / m / "flutter.h5") as f2:
             for k in f1["M0.900"]:
-                assert np.array_equal(f1["M0.900"][k]["q"][()], f2["M0.900"][k]["q"][()]), (m, k)
+                x1, x2 = f1["M0.900"][k]["q"][()], f2["M0.900"][k]["q"][()]
+                assert np.abs(x2 - x1).max() <= 1e-12 * np.abs(x1).max(), (m, k)
 
 
 def test_tail_flutter_case_errors_name_the_field(tmp_path):
