@@ -53,7 +53,6 @@ def test_zero_crossing_bracket_limit_and_failure():
         find_zero_crossing(lambda v: math.nan if v > 120 else 0.01, 100.0, growth=1.3)
 
 
-
 def test_zero_crossing_bracket_steps_past_a_far_secant_zero():
     # damping falling slowly from 200 m/s down to its root at 77 m/s (as the combined tail at
     # M = 0.95): geometric steps of 1.1 need 11 to cross it (200 / 1.1^11 = 70.1), more than
@@ -68,6 +67,7 @@ def test_zero_crossing_bracket_steps_past_a_far_secant_zero():
     bracket = next(i for i, (_, fx) in enumerate(ev) if fx > 0.0)
     assert bracket == 6                                          # 6 steps, against 11
     assert root == pytest.approx(77.0, rel=1e-12)
+
 
 def _mode(f, z, a=1.0):
     w = 2 * math.pi * f
@@ -415,7 +415,6 @@ def test_tracked_root_finds_the_mode_passed_over_when_stable():
     assert f == pytest.approx(13.68 + (0.22 / 3.0), rel=1e-12)
 
 
-
 def test_find_flutter_takes_the_less_damped_of_two_coalescing_modes(monkeypatch):
     # two modes 0.1-0.3 Hz apart near the flutter frequency (as the combined tail's 22.6 and 22.7
     # Hz modes at M = 0.85): A goes unstable at V0 = 300 m/s (zeta linear in V, its frequency
@@ -445,6 +444,7 @@ def test_find_flutter_takes_the_less_damped_of_two_coalescing_modes(monkeypatch)
     s2 = DampingSample(308.0, -0.032, 22.47, modes=(_mode(22.47, -0.032), _mode(22.57, 0.05)))
     assert _tracked_root([s1, s2])[0] == pytest.approx(v0, rel=1e-10)
     assert _tracked_root([s1, s2], ambiguity=0.0)[0] == pytest.approx(297.0 + 11.0 * 0.05 / 0.082, rel=1e-10)
+
 
 # ---- results files and checkpoints ------------------------------------------------------------
 

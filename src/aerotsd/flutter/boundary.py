@@ -381,7 +381,7 @@ def run_flutter_case(case, base_dir, outdir, *, mach: list[float] | None = None,
         for msg in check_time_steps(c, model, points):      # also when quiet: before any work
             print(f"warning: {msg}", file=sys.stderr, flush=True)
         od.mkdir(parents=True, exist_ok=True)
-        plan.append((c, od, len(points)))
+        plan.append((c, od, len(points), model))
         tasks += [(c, p, model, checkpoint_path(od, p.mach)) for p in points]
     workers = max(1, min(int(workers), len(tasks)))
     threads = max(1, (os.cpu_count() or 1) // workers)
@@ -390,10 +390,8 @@ def run_flutter_case(case, base_dir, outdir, *, mach: list[float] | None = None,
 
         threads = numba.get_num_threads()       # in this process: as configured (NUMBA_NUM_THREADS)
     if verbose:
-        for c, _, n in plan:
-            model = next(t[2] for t in tasks if t[0] is c) if n else None
-            modes = "" if model is None else (f", {model.n_modes} modes "
-                                              f"({', '.join(f'{v:.2f}' for v in model.frequencies_hz)} Hz)")
+        for c, _, n, model in plan:
+            modes = f", {model.n_modes} modes ({', '.join(f'{v:.2f}' for v in model.frequencies_hz)} Hz)"
             print(f"flutter case '{c.name}': {n} point(s){modes}, g = {c.structure.structural_g}; "
                   + (f"Dask scheduler {scheduler}" if scheduler else f"{workers} worker(s) x {threads} thread(s)"),
                   flush=True)
@@ -411,7 +409,7 @@ def run_flutter_case(case, base_dir, outdir, *, mach: list[float] | None = None,
                               resume=resume) for c, p, model, ck in tasks]
             results = _collect([t[1] for t in tasks], futs)
     out, k = [], 0
-    for c, od, n in plan:
+    for c, od, n, _ in plan:
         _write_outputs(c, results[k:k + n], od)
         out += results[k:k + n]
         k += n

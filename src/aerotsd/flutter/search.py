@@ -614,8 +614,8 @@ def find_zero_crossing(func, x_guess: float, *, growth: float = 1.1, max_bracket
     ``func(x) -> float`` (NaN for a failed evaluation). Bracket: from ``x_guess`` step
     geometrically by ``growth`` upwards while func > 0 (downwards while func < 0), by up to
     growth^2 where the secant through the last two points puts the zero further
-    (:func:`_bracket_step`), at most ``max_bracket`` steps. Refinement: regula falsi with the Illinois modification on the
-    bracket until the new value has |func| < ``f_tol`` or the bracket is narrower than
+    (:func:`_bracket_step`), at most ``max_bracket`` steps. Refinement: regula falsi with the
+    Illinois modification on the bracket until the new value has |func| < ``f_tol`` or the bracket is narrower than
     ``x_rtol`` (relative). The root returned is the linear interpolation between the two
     closest evaluations of opposite sign.
 
@@ -688,8 +688,8 @@ def _bracket_step(a: float, fa: float, prev, growth: float, up: bool, overshoot:
     """Next point of the bracket expansion from ``a`` (up or down). A step of ``growth``; after two
     evaluations of one sign whose |f| falls (``prev`` = (x, f) before a), the step aims past the
     secant's zero (``overshoot`` times its distance, in log x), between growth and growth^2: a
-    damping that falls slowly far from its root is bracketed in fewer responses (the combined tail
-    at M = 0.95, unstable from 200 m/s down to its root near 77 m/s: 6 steps instead of 11)."""
+    damping that falls slowly far from its root is bracketed in fewer responses (linear damping
+    with its root at 0.385 of the start: 6 steps of at most 1.21 instead of 11 of 1.1)."""
     lg = math.log(growth)
     step = lg
     if prev is not None and abs(fa) < abs(prev[1]) and fa != prev[1]:
@@ -731,9 +731,8 @@ def _tracked_mode(stable: DampingSample, unstable: DampingSample, match: float =
     Modes within ``ambiguity`` (relative to the unstable frequency) of that nearest one, as two
     modes about to coalesce are, cannot be told apart by frequency: the least damped of them is
     taken (the one going unstable, or the conservative choice: the root comes out nearer the
-    stable sample). (M = 0.85, combined tail: 22.57 Hz at +0.051 and 22.74 Hz at +0.008 at 165.3
-    m/s against 22.59 Hz going unstable at 169.2; the nearer in frequency is the branch moving
-    away, whose damping kept the regula falsi on one side of the root for three responses.)"""
+    stable sample). The nearer in frequency can be the branch moving away, whose larger damping
+    keeps the regula falsi on one side of the root."""
     fu = unstable.frequency_hz
     near = [m for m in tuple(stable.modes) + tuple(stable.unloaded)       # the unstable mode may have been
             if m.damping_ratio > 0.0 and abs(m.frequency_hz - fu) <= match * fu]   # passed over when stable
@@ -744,17 +743,18 @@ def _tracked_mode(stable: DampingSample, unstable: DampingSample, match: float =
     return m.damping_ratio, m.frequency_hz
 
 
-def _tracked_damping(stable: DampingSample, unstable: DampingSample, **kw) -> float:
-    return _tracked_mode(stable, unstable, **kw)[0]
+def _tracked_damping(stable: DampingSample, unstable: DampingSample) -> float:
+    return _tracked_mode(stable, unstable)[0]
 
 
-def _tracked_root(samples, match: float = 0.25, key=lambda s: s.velocity, **kw) -> tuple[float, float]:
+def _tracked_root(samples, match: float = 0.25, key=lambda s: s.velocity,
+                  ambiguity: float = 0.02) -> tuple[float, float]:
     """Flutter speed (``key``: the search variable) and frequency between the closest stable /
     unstable pair of samples.
 
     The critical mode can differ between the two (another mode least damped below flutter): on
-    the stable side the mode going unstable is found by :func:`_tracked_mode` (``kw``: its
-    ambiguity), so that one mode's damping and frequency are interpolated.
+    the stable side the mode going unstable is found by :func:`_tracked_mode`, so that one mode's
+    damping and frequency are interpolated.
     """
     ok = [s for s in samples if math.isfinite(s.damping_ratio)]
     pos = [s for s in ok if s.damping_ratio > 0.0]
@@ -762,7 +762,7 @@ def _tracked_root(samples, match: float = 0.25, key=lambda s: s.velocity, **kw) 
     if not pos or not neg:
         raise FlutterSearchError("no pair of responses of opposite damping sign", samples)
     a, b = min(((p, n) for p in pos for n in neg), key=lambda pn: abs(key(pn[0]) - key(pn[1])))
-    za, fa = _tracked_mode(a, b, match, **kw)
+    za, fa = _tracked_mode(a, b, match, ambiguity)
     w = za / (za - b.damping_ratio)
     return key(a) + w * (key(b) - key(a)), fa + w * (b.frequency_hz - fa)
 
