@@ -69,10 +69,10 @@ def test_zero_crossing_bracket_steps_past_a_far_secant_zero():
     assert root == pytest.approx(77.0, rel=1e-12)
 
 
-def _mode(f, z, a=1.0):
+def _mode(f, z, a=1.0, excitation=0.5):
     w = 2 * math.pi * f
     return IdentifiedMode(frequency_hz=f, omega_rad_s=w, damped_frequency_hz=f, damping_ratio=z, decay_rate=-z * w,
-                          amplitude=a, phase_rad=0.0)
+                          amplitude=a, phase_rad=0.0, excitation=excitation)
 
 
 def test_tracked_root_follows_one_mode():
@@ -456,8 +456,9 @@ def _sample(v, z, f, n=5, **kw):
                            qdot=list(rng.normal(size=(n, 2))), Q=list(rng.normal(size=(n, 2))),
                            CL=list(rng.normal(size=n)), inner=list(rng.integers(1, 12, n)), wall_time=1.5)
     m = IdentifiedMode(frequency_hz=f, omega_rad_s=2 * math.pi * f, damped_frequency_hz=f * 0.999,
-                       damping_ratio=z, decay_rate=-z * 2 * math.pi * f, amplitude=0.7, phase_rad=0.3)
-    return DampingSample(v, z, f, modes=(m, _mode(98.0, 0.004)), history=h, dt=0.4, dt_s=1e-3, n_steps=n,
+                       damping_ratio=z, decay_rate=-z * 2 * math.pi * f, amplitude=0.7, phase_rad=0.3,
+                       excitation=0.37)
+    return DampingSample(v, z, f, modes=(m, _mode(98.0, 0.004, excitation=0.004)), history=h, dt=0.4, dt_s=1e-3, n_steps=n,
                          wall_time_s=2.0, **kw)
 
 

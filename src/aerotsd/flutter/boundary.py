@@ -122,6 +122,7 @@ def response_settings(f, mach: float) -> ResponseSettings:
                             perturbation=f.perturbation, excite_mode=f.excite_mode, skip_fraction=f.skip_fraction,
                             unloaded_damping_tol=f.unloaded_damping_tol,
                             unloaded_frequency_tol=f.unloaded_frequency_tol,
+                            min_excitation=f.min_excitation, channel_floor=f.channel_floor,
                             pseudo_levels=f.pseudo_levels, s_top=f.s_top)
 
 

@@ -42,6 +42,8 @@ class IdentifiedMode:
     damping_ratio : zeta = -Re(s) / |s| (negative for a growing, i.e. unstable, response).
     decay_rate : Re(s) in 1/s.
     amplitude : at t = 0 (signal units); phase_rad : at t = 0.
+    excitation : of a multi-channel identification, the mode's share of the record in physical
+        units (:func:`aerotsd.flutter.search.identify_coupled_modes`); NaN where not computed.
     """
 
     frequency_hz: float
@@ -51,6 +53,7 @@ class IdentifiedMode:
     decay_rate: float
     amplitude: float
     phase_rad: float
+    excitation: float = math.nan
 
 
 @dataclass(frozen=True)

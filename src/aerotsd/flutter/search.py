@@ -53,7 +53,7 @@ from .identify import IdentificationError, IdentifiedMode, logarithmic_decrement
 
 __all__ = [
     "ResponseSettings", "FlutterProblem", "DampingSample", "FlutterPoint", "FlutterSearchError",
-    "response_damping", "find_flutter", "find_zero_crossing", "identify_coupled_modes",
+    "response_damping", "find_flutter", "find_zero_crossing", "identify_coupled_modes", "split_weak",
     "flutter_speed_index", "frequency_ratio", "load_experiment", "point_quantities", "matched_state", "inner_note",
 ]
 
@@ -128,8 +128,8 @@ class DampingSample:
     earlier: a stalled inner iteration when large); error: set when the response failed (damping is then NaN);
     note: set when the damping comes from a record cut short (the flow diverged after the
     response had grown: identified from the steps before, kept only if it shows growth).
-    unloaded: identified modes passed over as the air's (:func:`split_unloaded`): not in
-    ``modes``, not critical.
+    unloaded: identified modes passed over, as the air's (:func:`split_unloaded`) or as too weakly
+    excited to judge (:func:`split_weak`): not in ``modes``, not critical.
     """
 
     velocity: float
@@ -205,7 +205,7 @@ class FlutterPoint:
 
 def identify_coupled_modes(q: np.ndarray, dt_s: float, *, order: int, skip_fraction: float = 0.1,
                            min_amplitude: float = 0.02, f_range: tuple[float, float] = (0.0, math.inf),
-                           max_samples: int = 2000):
+                           max_samples: int = 2000, weights=None, channel_floor: float = 0.0):
     """Modes common to all generalised coordinates by a multi-channel matrix pencil.
 
     The single-signal pencil of :func:`~aerotsd.flutter.identify.matrix_pencil` (Hua & Sarkar
@@ -216,9 +216,17 @@ def identify_coupled_modes(q: np.ndarray, dt_s: float, *, order: int, skip_fract
     the residues follow per channel by least squares.
 
     q : (n_steps, n_modes) generalised coordinates; dt_s : sample interval (s).
+    weights : (n_modes,) physical weight of each coordinate, sqrt(M_r) omega_r for the modal
+        energy (default 1). A channel whose weighted peak is below ``channel_floor`` times the
+        largest is left out (its residues zero): it holds round-off only, e.g. the symmetric modes
+        of a mirror-symmetric model excited antisymmetrically, and scaled to 1 it would put noise
+        into the pencil with the weight of a real channel.
     Kept: oscillatory poles whose normalised amplitude (the largest envelope 2 |R| e^(sigma t) over
     the window, largest over the channels: a growing mode is measured at the end of the record)
-    is at least ``min_amplitude`` and whose frequency lies in ``f_range`` (Hz).
+    is at least ``min_amplitude`` and whose frequency lies in ``f_range`` (Hz). Each mode's
+    ``excitation`` is its envelope in physical units, root-sum-square over the channels of
+    envelope x peak x weight, over the same sum of the channels' weighted peaks: the mode's share
+    of the record (1 for a record of one mode).
     Returns (modes sorted by frequency, amplitudes (n_kept, n_channels) normalised).
     """
     q = np.asarray(q, float)
@@ -235,7 +243,16 @@ def identify_coupled_modes(q: np.ndarray, dt_s: float, *, order: int, skip_fract
     if L < order + 1 or N - L < order:
         raise IdentificationError(f"q: {N} samples are too few for model order {order}")
     scale = np.max(np.abs(y), axis=0)
-    scale[scale == 0.0] = 1.0
+    w = np.ones(nc) if weights is None else np.asarray(weights, float)
+    if w.shape != (nc,):
+        raise IdentificationError(f"weights: {w.shape[0] if w.ndim else 1} for {nc} channels")
+    peak = scale * w
+    use = (peak > 0.0) & (peak >= channel_floor * peak.max())
+    if not use.any():
+        raise IdentificationError("q: every coordinate is zero")
+    size = math.sqrt(float(np.sum(peak[use] ** 2)))
+    y, scale, peak, cols = y[:, use], scale[use], peak[use], np.flatnonzero(use)
+    nc = y.shape[1]
     yn = y / scale
     H = np.vstack([np.lib.stride_tricks.sliding_window_view(yn[:, c], L + 1)[:N - L] for c in range(nc)])
     _, _, Vh = np.linalg.svd(H, full_matrices=False)
@@ -250,17 +267,21 @@ def identify_coupled_modes(q: np.ndarray, dt_s: float, *, order: int, skip_fract
         if sk.imag <= 1e-9 / dt:
             continue                                               # real pole or the conjugate twin
         a = 2.0 * np.abs(rk) * math.exp(min(max(sk.real, 0.0) * (N - 1) * dt, 700.0))   # envelope peak in the window
-        w = abs(sk)
-        f = w / (2 * math.pi)
+        om = abs(sk)
+        f = om / (2 * math.pi)
         if a.max() < min_amplitude or not f_range[0] <= f <= f_range[1]:
             continue
         c = int(np.argmax(a))
-        modes.append(IdentifiedMode(frequency_hz=f, omega_rad_s=w, damped_frequency_hz=sk.imag / (2 * math.pi),
-                                    damping_ratio=-sk.real / w, decay_rate=float(sk.real), amplitude=float(a.max()),
-                                    phase_rad=float(np.angle(rk[c]))))
-        amps.append(a)
+        modes.append(IdentifiedMode(frequency_hz=f, omega_rad_s=om, damped_frequency_hz=sk.imag / (2 * math.pi),
+                                    damping_ratio=-sk.real / om, decay_rate=float(sk.real), amplitude=float(a.max()),
+                                    phase_rad=float(np.angle(rk[c])),
+                                    excitation=math.sqrt(float(np.sum((a * peak) ** 2))) / size))
+        full = np.zeros(q.shape[1])
+        full[cols] = a
+        amps.append(full)
     order_ = np.argsort([m.frequency_hz for m in modes])
-    return tuple(modes[i] for i in order_), (np.array([amps[i] for i in order_]) if amps else np.zeros((0, nc)))
+    return (tuple(modes[i] for i in order_),
+            np.array([amps[i] for i in order_]) if amps else np.zeros((0, q.shape[1])))
 
 
 def split_unloaded(modes, frequencies_hz, damping_ratios, damping_tol: float,
@@ -305,6 +326,10 @@ class ResponseSettings:
     unloaded_damping_tol, unloaded_frequency_tol : an identified mode within these of an in-vacuo
         mode in damping ratio and in relative frequency is one the air does not load and is passed
         over (:func:`split_unloaded`; 0 keeps every mode).
+    min_excitation : an identified mode holding less of the record than this is passed over as
+        well (:func:`split_weak`; 0 keeps every mode).
+    channel_floor : coordinates whose weighted peak is below this times the largest are left out
+        of the identification (round-off; :func:`identify_coupled_modes`).
     pseudo_levels, s_top : dual-time pseudo steps of the internal iterations (None: the
         defaults of ``aeroelastic_response``); max_inner should cover the pseudo-step cycle.
     """
@@ -324,6 +349,8 @@ class ResponseSettings:
     min_amplitude: float = 0.02
     unloaded_damping_tol: float = 2.5e-3
     unloaded_frequency_tol: float = 5e-3
+    min_excitation: float = 8e-3
+    channel_floor: float = 1e-6
     pseudo_levels: int | None = None
     s_top: float | None = None
 
@@ -528,9 +555,12 @@ def response_damping(problem: FlutterProblem, velocity: float, log=None, *, dens
             return smp
         q = q[:end]
     try:
+        m_g = getattr(problem.model, "generalized_masses", None)
+        weights = np.sqrt(np.ones_like(f) if m_g is None else np.asarray(m_g, float)) * 2.0 * math.pi * f
         modes, amps = identify_coupled_modes(q, dt_s, order=2 * problem.model.n_modes + s.extra_order,
                                              skip_fraction=s.skip_fraction, min_amplitude=s.min_amplitude,
-                                             f_range=(0.2 * f.min(), 2.0 * f.max()))
+                                             f_range=(0.2 * f.min(), 2.0 * f.max()), weights=weights,
+                                             channel_floor=s.channel_floor)
         if not modes:
             raise IdentificationError("no oscillatory mode above the amplitude threshold")
     except IdentificationError as exc:
@@ -556,14 +586,27 @@ def response_damping(problem: FlutterProblem, velocity: float, log=None, *, dens
     return smp
 
 
+def split_weak(modes, min_excitation: float) -> tuple[tuple, tuple]:
+    """(excited, weak) identified modes: weak when the mode's ``excitation`` (its share of the
+    record, :func:`identify_coupled_modes`) is below ``min_excitation``. The damping of a mode that
+    small is the identification's noise, not the flow's (on the transonic tail such modes held
+    0.7 % of the record at most and showed damping ratios to -0.025, the flutter modes 1.1-80 %);
+    as the least damped mode it would make the search cross zero on noise. A mode without an excitation (NaN: an earlier file) is kept."""
+    weak = tuple(m for m in modes if m.excitation < min_excitation)
+    return tuple(m for m in modes if not m.excitation < min_excitation), weak
+
+
 def _split(problem, modes) -> tuple[tuple, tuple]:
-    """(modes, unloaded) of a response by :func:`split_unloaded` with the problem's settings; all
-    modes kept when none is loaded (V -> 0)."""
+    """(modes, passed over) of a response: the unloaded (:func:`split_unloaded`) and weakly excited
+    (:func:`split_weak`) modes are passed over, with the problem's settings; all modes kept when
+    none is left (V -> 0)."""
     s, f = problem.settings, problem.model.frequencies_hz
     z_vac = getattr(problem.model, "damping_ratios", None)
-    loaded, unloaded = split_unloaded(modes, f, np.zeros_like(f) if z_vac is None else z_vac,
+    excited, weak = split_weak(modes, s.min_excitation)
+    loaded, unloaded = split_unloaded(excited, f, np.zeros_like(f) if z_vac is None else z_vac,
                                       s.unloaded_damping_tol, s.unloaded_frequency_tol)
-    return (loaded, unloaded) if loaded else (tuple(modes), ())
+    passed = tuple(sorted(unloaded + weak, key=lambda m: m.frequency_hz))
+    return (loaded, passed) if loaded else (tuple(modes), ())
 
 
 def reclassify(problem, smp: DampingSample) -> DampingSample:

@@ -37,6 +37,7 @@ _SAMPLE_FLOATS = ("velocity", "damping_ratio", "frequency_hz", "dt", "dt_s", "wa
 _SAMPLE_FLOATS_NEW = ("density", "search_value", "inner_mean", "inner_at_max")
 _MODE_FIELDS = ("frequency_hz", "omega_rad_s", "damped_frequency_hz", "damping_ratio", "decay_rate", "amplitude",
                 "phase_rad")
+_MODE_FIELDS_NEW = ("excitation",)      # written since the excitation test; NaN when reading an earlier file
 _HISTORY = ("t", "q", "qdot", "Q", "CL", "inner")
 
 
@@ -47,8 +48,8 @@ def write_sample(g, s: DampingSample) -> None:
     g.attrs["log_decrement_damping"] = math.nan if s.log_decrement_damping is None else s.log_decrement_damping
     g.attrs["error"] = s.error or ""
     g.attrs["note"] = s.note or ""
-    g.attrs["modes"] = json.dumps([{k: float(getattr(m, k)) for k in _MODE_FIELDS} for m in s.modes])
-    g.attrs["unloaded_modes"] = json.dumps([{k: float(getattr(m, k)) for k in _MODE_FIELDS} for m in s.unloaded])
+    g.attrs["modes"] = json.dumps([{k: float(getattr(m, k)) for k in _MODE_FIELDS + _MODE_FIELDS_NEW} for m in s.modes])
+    g.attrs["unloaded_modes"] = json.dumps([{k: float(getattr(m, k)) for k in _MODE_FIELDS + _MODE_FIELDS_NEW} for m in s.unloaded])
     if s.history is not None:
         for k, v in s.history.arrays().items():
             g.create_dataset(k, data=v)
@@ -57,7 +58,8 @@ def write_sample(g, s: DampingSample) -> None:
 
 def _mode(d: dict) -> IdentifiedMode:
     if all(k in d for k in _MODE_FIELDS):
-        return IdentifiedMode(**{k: float(d[k]) for k in _MODE_FIELDS})
+        return IdentifiedMode(**{k: float(d[k]) for k in _MODE_FIELDS},
+                              **{k: float(d.get(k, math.nan)) for k in _MODE_FIELDS_NEW})
     # files that kept frequency, damping and amplitude only: the rest follows from them (phase unknown)
     f, z = float(d["frequency_hz"]), float(d["damping_ratio"])
     w = 2.0 * math.pi * f

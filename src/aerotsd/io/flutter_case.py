@@ -213,6 +213,12 @@ class FlutterSpec(_Model):
                                         "frequency, is one the air does not load: not taken as critical (0: every "
                                         "mode is); the lattice's g_hump is twice it")
     unloaded_frequency_tol: float = Field(5e-3, ge=0.0, lt=0.1, description="... and this in relative frequency")
+    min_excitation: float = Field(8e-3, ge=0.0, lt=0.5, description="an identified mode whose share of the "
+                                  "response (its envelope over the record's, in modal energy units) is below this "
+                                  "is too weakly excited to judge: not taken as critical (0: every mode is)")
+    channel_floor: float = Field(1e-6, ge=0.0, lt=0.1, description="generalised coordinates whose peak (in modal "
+                                 "energy units) is below this times the largest hold round-off only and are left "
+                                 "out of the identification (0: every coordinate is used)")
     growth: float = Field(1.1, gt=1.0, le=3.0, description="bracket expansion factor per step")
     max_bracket: int = Field(8, ge=1, le=50, description="bracket expansion steps, at most")
     damping_tol: float = Field(1e-3, gt=0.0, lt=0.5, description="refinement stops at |damping ratio| below this")
