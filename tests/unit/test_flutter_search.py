@@ -9,7 +9,8 @@ import pytest
 
 from aerotsd.cli import main
 from aerotsd.flutter.boundary import CSV_COLUMNS, read_boundary_csv, write_boundary_csv
-from aerotsd.flutter.identify import IdentifiedMode
+from aerotsd.flutter import search as S
+from aerotsd.flutter.identify import IdentificationError, IdentifiedMode
 from aerotsd.flutter.search import (DampingSample, FlutterPoint, FlutterSearchError, _tracked_root,
                                     find_zero_crossing, flutter_speed_index, frequency_ratio, identify_coupled_modes,
                                     load_experiment, split_unloaded)
@@ -446,6 +447,21 @@ def test_find_flutter_takes_the_less_damped_of_two_coalescing_modes(monkeypatch)
     assert _tracked_root([s1, s2], ambiguity=0.0)[0] == pytest.approx(297.0 + 11.0 * 0.05 / 0.082, rel=1e-10)
 
 
+def test_tracking_prefers_a_kept_mode_to_a_passed_over_one():
+    # the horizontal tail alone at M = 0.90: unstable at 200 m/s on 21.90 Hz (-0.0054); at 181.8 m/s
+    # the flutter branch is at 22.47 Hz (+0.039) and an unloaded 22.33 Hz mode (+0.00003, passed
+    # over) lies nearer. Interpolating the unloaded one put the root at 181.9 m/s; the kept one's
+    # puts it where the branch crosses
+    s1 = DampingSample(181.82, 0.010, 51.58, modes=(_mode(17.96, 0.22), _mode(22.47, 0.039), _mode(51.58, 0.010)),
+                       unloaded=(_mode(22.33, 3e-5),))
+    s2 = DampingSample(200.0, -0.0054, 21.90, modes=(_mode(21.90, -0.0054), _mode(22.85, 0.0049)))
+    assert _tracked_root([s1, s2])[0] == pytest.approx(181.82 + 18.18 * 0.039 / 0.0444, rel=1e-10)
+    # with no kept mode near, the passed-over one is the tracked one (the flutter mode passed over
+    # on the stable side as unloaded)
+    s1b = DampingSample(181.82, 0.010, 51.58, modes=(_mode(51.58, 0.010),), unloaded=(_mode(22.33, 0.002),))
+    assert _tracked_root([s1b, s2])[0] == pytest.approx(181.82 + 18.18 * 0.002 / 0.0074, rel=1e-10)
+
+
 # ---- results files and checkpoints ------------------------------------------------------------
 
 def _sample(v, z, f, n=5, **kw):
@@ -640,3 +656,122 @@ def test_replayed_response_is_split_again_with_the_current_tolerances():
     s = reclassify(problem, saved)
     assert (s.frequency_hz, s.damping_ratio) == (23.9, 0.004)
     assert [m.frequency_hz for m in s.unloaded] == [63.55]
+
+
+# ---- weakly excited modes and round-off coordinates --------------------------------------------
+
+def _two_mode_record(n=900, dt=1e-3, a2=1e-3, z2=-0.02, roundoff=0.0, seed=3):
+    """q: (n, 3) coordinates, channel 0 a well-excited stable 20 Hz mode (zeta 0.02), channel 1 a
+    weakly excited 47 Hz mode (amplitude a2, zeta z2), channel 2 round-off noise of size
+    ``roundoff`` (a symmetric mode of a mirror-symmetric model excited antisymmetrically)."""
+    t = np.arange(n) * dt
+    w1, w2 = 2 * math.pi * 20.0, 2 * math.pi * 47.0
+    q = np.zeros((n, 3))
+    q[:, 0] = np.exp(-0.02 * w1 * t) * np.cos(w1 * math.sqrt(1 - 0.02**2) * t)
+    q[:, 1] = a2 * np.exp(-z2 * w2 * t) * np.cos(w2 * math.sqrt(1 - z2**2) * t) + 0.002 * q[:, 0]
+    q[:, 2] = roundoff * np.random.default_rng(seed).standard_normal(n)
+    return q, dt
+
+
+def test_excitation_is_each_modes_share_of_the_record():
+    # one mode per channel, unit weights: the excitation is the mode's envelope over the root-sum-
+    # square of the channels' peaks, so 1 for a one-mode record and the amplitude ratio for a weak one
+    t = np.arange(1200) * 1e-3
+    w1, w2 = 2 * math.pi * 20.0, 2 * math.pi * 47.0
+    q = np.column_stack([np.cos(w1 * t), 0.01 * np.cos(w2 * t)])
+    modes, amps = identify_coupled_modes(q, 1e-3, order=4, skip_fraction=0.0)
+    assert [round(m.frequency_hz, 6) for m in modes] == [20.0, 47.0]
+    assert modes[0].excitation == pytest.approx(1.0 / math.hypot(1.0, 0.01), rel=1e-6)
+    assert modes[1].excitation == pytest.approx(0.01 / math.hypot(1.0, 0.01), rel=1e-6)
+    # physical weights (sqrt(M) omega) scale each channel's share: the 47 Hz one counts 2.35 times more
+    modes_w, _ = identify_coupled_modes(q, 1e-3, order=4, skip_fraction=0.0, weights=np.array([20.0, 47.0]))
+    assert modes_w[1].excitation == pytest.approx(0.47 / math.hypot(20.0, 0.47), rel=1e-6)
+    with pytest.raises(IdentificationError, match="weights"):
+        identify_coupled_modes(q, 1e-3, order=4, weights=np.ones(3))
+
+
+def test_roundoff_coordinate_is_left_out_of_the_pencil():
+    # a channel of 1e-13 noise, scaled to 1 as every channel is, puts white noise with a real
+    # channel's weight into the stacked Hankel matrix; below channel_floor it is left out and its
+    # residues are zero, and the other modes come out as from the clean record
+    clean, dt = _two_mode_record(roundoff=0.0)
+    noisy, _ = _two_mode_record(roundoff=1e-13)
+    ref, _ = identify_coupled_modes(clean[:, :2], dt, order=6, skip_fraction=0.0)
+    got, amps = identify_coupled_modes(noisy, dt, order=6, skip_fraction=0.0, channel_floor=1e-6)
+    assert np.all(amps[:, 2] == 0.0)
+    assert [m.frequency_hz for m in got] == pytest.approx([m.frequency_hz for m in ref], rel=1e-9)
+    assert [m.damping_ratio for m in got] == pytest.approx([m.damping_ratio for m in ref], rel=1e-6)
+    every, _ = identify_coupled_modes(noisy, dt, order=6, skip_fraction=0.0, channel_floor=0.0)
+    assert any(abs(m.frequency_hz - r.frequency_hz) > 1e-3 or abs(m.damping_ratio - r.damping_ratio) > 1e-4
+               for m, r in zip(every, ref)) or len(every) != len(ref)     # the noise channel does change them
+
+
+def test_split_weak_passes_over_modes_below_the_excitation():
+    strong, weak, old = _mode(20.0, 0.02, excitation=0.3), _mode(47.0, -0.02, excitation=0.002), _mode(60.0, 0.01,
+                                                                                                      excitation=math.nan)
+    from aerotsd.flutter.search import split_weak
+
+    assert split_weak((strong, weak, old), 8e-3) == ((strong, old), (weak,))   # NaN (an earlier file): kept
+    assert split_weak((strong, weak, old), 0.0) == ((strong, weak, old), ())
+
+
+class _RecordProblem(_DivergingProblem):
+    """A problem whose response is a fixed record (``_two_mode_record``) of three coordinates."""
+
+    def __init__(self, q, dt):
+        from types import SimpleNamespace
+
+        from aerotsd.flutter.search import ResponseSettings
+
+        self.q, self.dt, self.mach, self.density = q, dt, 0.9, 0.1
+        self.settings = ResponseSettings(skip_fraction=0.0, extra_order=0)
+        self.model = SimpleNamespace(frequencies_hz=np.array([20.5, 47.5, 63.0]), n_modes=3,
+                                     generalized_masses=np.ones(3))
+
+    def time_step(self, velocity, f_estimate=None):
+        return 0.1, self.dt, len(self.q)
+
+    def response(self, velocity, log=None, history=None, **kw):
+        for k, row in enumerate(self.q):
+            history.t.append(k * self.dt)
+            history.q.append(row)
+        return history
+
+
+def test_response_passes_over_a_weakly_excited_growing_mode():
+    # a 47 Hz mode that grows (zeta -0.005, 3.8 times over the record) to 0.1 % of the record: noise
+    # of the size seen on the transonic tail; the critical mode is the well-excited stable one, the
+    # weak one is kept aside
+    q, dt = _two_mode_record(a2=2.5e-4, z2=-0.005, roundoff=1e-13)
+    smp = S.response_damping(_RecordProblem(q, dt), 100.0)
+    assert smp.frequency_hz == pytest.approx(20.0, rel=1e-6) and smp.damping_ratio == pytest.approx(0.02, rel=1e-4)
+    assert [round(m.frequency_hz, 3) for m in smp.unloaded] == [47.0]
+    # excitation: its end envelope 2.5e-4 exp(0.005 omega 0.9 s) = 9.45e-4 weighted by omega (47.5
+    # against 20.5 Hz) over the 20 Hz channel's unit peak (the weights' 2 pi cancels)
+    assert smp.unloaded[0].excitation == pytest.approx(9.45e-4 * 47.5 / 20.5, rel=0.02)
+    assert smp.unloaded[0].damping_ratio == pytest.approx(-0.005, rel=1e-3)
+    # the same mode holding 5 % of the record is excited enough to judge: it is the critical one
+    q, dt = _two_mode_record(a2=1.3e-2, z2=-0.005, roundoff=1e-13)
+    smp = S.response_damping(_RecordProblem(q, dt), 100.0)
+    assert smp.frequency_hz == pytest.approx(47.0, rel=1e-6) and smp.damping_ratio == pytest.approx(-0.005, rel=1e-4)
+    assert smp.modes[-1].excitation > 0.03
+
+
+def test_samples_csv_lists_every_response_with_its_critical_mode(tmp_path):
+    import csv
+
+    from aerotsd.atmosphere import KNOT, RHO0
+    from aerotsd.flutter.boundary import SAMPLE_COLUMNS, write_samples_csv
+
+    s1 = _sample(300.0, 0.01, 13.1, density=0.5, unloaded=(_mode(22.28, 1e-5, 0.3),))
+    s2 = DampingSample(400.0, math.nan, math.nan, error="flow diverged: residual 1e45")
+    pt = FlutterPoint(mach=0.96, density=0.5, mass_ratio=None, flutter_speed_m_s=310.0, flutter_frequency_hz=13.5,
+                      fsi=math.nan, freq_ratio=math.nan, samples=[s1, s2])
+    rows = list(csv.DictReader(write_samples_csv([pt], tmp_path / "samples.csv").open()))
+    assert tuple(rows[0]) == SAMPLE_COLUMNS and len(rows) == 2
+    r = rows[0]
+    assert float(r["velocity_m_s"]) == 300.0 and float(r["damping_ratio"]) == 0.01
+    assert float(r["keas"]) == pytest.approx(300.0 * math.sqrt(0.5 / RHO0) / KNOT, abs=0.005)
+    assert float(r["dynamic_pressure_pa"]) == pytest.approx(0.5 * 0.5 * 300.0**2, abs=0.05)
+    assert float(r["excitation"]) == 0.37 and (r["modes"], r["passed_over"]) == ("2", "1")  # the 13.1 Hz mode's
+    assert rows[1]["error"].startswith("flow diverged") and math.isnan(float(rows[1]["damping_ratio"]))

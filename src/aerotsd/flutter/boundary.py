@@ -35,7 +35,7 @@ import numpy as np
 from .search import FlutterPoint, FlutterProblem, ResponseSettings, find_flutter, inner_note
 from .store import cached_sample, checkpoint_path, fingerprint, load_checkpoint, save_checkpoint, write_point_group
 
-__all__ = ["CSV_COLUMNS", "load_structure", "check_time_steps", "response_settings", "solve_point", "run_flutter_case", "write_boundary_csv",
+__all__ = ["CSV_COLUMNS", "load_structure", "check_time_steps", "response_settings", "solve_point", "run_flutter_case", "write_boundary_csv", "write_samples_csv",
            "write_flutter_h5", "read_boundary_csv"]
 
 #: the leading columns of flutter_boundary.csv, in this order
@@ -423,10 +423,42 @@ def run_flutter_case(case, base_dir, outdir, *, mach: list[float] | None = None,
     return out
 
 
+#: the columns of samples.csv, one row per response
+SAMPLE_COLUMNS = ("mach", "sample", "velocity_m_s", "density_kg_m3", "keas", "dynamic_pressure_pa", "damping_ratio",
+                  "frequency_hz", "excitation", "log_decrement_damping", "modes", "passed_over", "inner_mean",
+                  "inner_at_max", "wall_time_s", "error")
+
+
+def write_samples_csv(points, path) -> Path:
+    """samples.csv: every response of every point in the order computed, with its critical mode
+    (damping ratio, frequency, excitation: its share of the record), the logarithmic-decrement
+    check, the numbers of modes kept and passed over, the internal iterations and the wall time."""
+    from ..atmosphere import KNOT, equivalent_airspeed
+
+    path = Path(path)
+    with path.open("w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(SAMPLE_COLUMNS)
+        for p in points:
+            for k, s in enumerate(p.samples):
+                crit = (min(s.modes, key=lambda m: abs(m.frequency_hz - s.frequency_hz))   # the critical mode
+                        if s.modes and math.isfinite(s.frequency_hz) else None)
+                rho = s.density if math.isfinite(s.density) else p.density
+                w.writerow([f"{p.mach:.4f}", k, f"{s.velocity:.4f}", f"{rho:.6g}",
+                            f"{float(equivalent_airspeed(s.velocity, rho)) / KNOT:.2f}", f"{0.5 * rho * s.velocity ** 2:.1f}",
+                            f"{s.damping_ratio:+.6f}", f"{s.frequency_hz:.4f}",
+                            f"{math.nan if crit is None else crit.excitation:.5f}",
+                            f"{math.nan if s.log_decrement_damping is None else s.log_decrement_damping:+.6f}",
+                            len(s.modes), len(s.unloaded), f"{s.inner_mean:.2f}", f"{s.inner_at_max:.3f}",
+                            f"{s.wall_time_s:.1f}", s.error or s.note or ""])
+    return path
+
+
 def _write_outputs(case, results, outdir) -> None:
-    """flutter_boundary.csv, flutter.h5 and the plots of one case's points."""
+    """flutter_boundary.csv, samples.csv, flutter.h5 and the plots of one case's points."""
     experiment = case.experiment_rows()
     write_boundary_csv(results, outdir / "flutter_boundary.csv", experiment)
+    write_samples_csv(results, outdir / "samples.csv")
     write_flutter_h5(results, outdir / "flutter.h5", case)
     if case.output.plots:
         from ..plotting.flutter import plot_boundary, plot_damping

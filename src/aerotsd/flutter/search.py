@@ -768,8 +768,11 @@ def _interpolated_root(evals, values=None):
 def _tracked_mode(stable: DampingSample, unstable: DampingSample, match: float = 0.25,
                   ambiguity: float = 0.02):
     """(damping, frequency) in ``stable`` of the mode nearest in frequency (within ``match``,
-    relative) to the critical mode of ``unstable`` (among its modes and those passed over as
-    unloaded); its critical mode if none is that near.
+    relative) to the critical mode of ``unstable``: among its kept modes, or, if none is that near,
+    among those passed over (the unstable mode may have been passed over when stable); its
+    critical mode if none is that near. A passed-over mode never displaces a kept one: on the
+    horizontal tail alone at M = 0.90 an unloaded 22.33 Hz mode (+0.00003) lay nearer the unstable
+    21.90 Hz than the flutter branch's 22.47 Hz (+0.039) and would have stopped the search at once.
 
     Modes within ``ambiguity`` (relative to the unstable frequency) of that nearest one, as two
     modes about to coalesce are, cannot be told apart by frequency: the least damped of them is
@@ -777,8 +780,11 @@ def _tracked_mode(stable: DampingSample, unstable: DampingSample, match: float =
     stable sample). The nearer in frequency can be the branch moving away, whose larger damping
     keeps the regula falsi on one side of the root."""
     fu = unstable.frequency_hz
-    near = [m for m in tuple(stable.modes) + tuple(stable.unloaded)       # the unstable mode may have been
-            if m.damping_ratio > 0.0 and abs(m.frequency_hz - fu) <= match * fu]   # passed over when stable
+
+    def _near(modes):
+        return [m for m in modes if m.damping_ratio > 0.0 and abs(m.frequency_hz - fu) <= match * fu]
+
+    near = _near(stable.modes) or _near(stable.unloaded)
     if not near:
         return stable.damping_ratio, stable.frequency_hz
     d0 = min(abs(m.frequency_hz - fu) for m in near)
