@@ -775,3 +775,32 @@ def test_samples_csv_lists_every_response_with_its_critical_mode(tmp_path):
     assert float(r["dynamic_pressure_pa"]) == pytest.approx(0.5 * 0.5 * 300.0**2, abs=0.05)
     assert float(r["excitation"]) == 0.37 and (r["modes"], r["passed_over"]) == ("2", "1")  # the 13.1 Hz mode's
     assert rows[1]["error"].startswith("flow diverged") and math.isnan(float(rows[1]["damping_ratio"]))
+
+
+def test_several_modes_excited_each_as_if_alone():
+    # excite_mode (1, 2) gives each mode the initial velocity it gets when excited alone (a
+    # mirror-symmetric model needs one symmetric and one antisymmetric mode excited: otherwise one
+    # family stays at round-off and its flutter is never seen); a mode outside the model is refused
+    from pydantic import ValidationError
+
+    from aerotsd.flutter.search import FlutterProblem, ResponseSettings
+    from aerotsd.io.flutter_case import FlutterCase
+    from aerotsd.structure.agard445 import cupydo_modes
+
+    d = dict(name="tiny", geometry=dict(planform="agard445", section="NACA 65A004"), steady=dict(max_iter=20),
+             flutter=dict(points=[dict(mach=0.96, density=0.06339, velocity_guess=309.0)]),
+             grid=dict(n_chord=8, n_span=4, dz0=0.08, x_upstream=3, x_downstream=4, z_far=3, y_outboard=1.0))
+    case = FlutterCase.model_validate(d)
+
+    def q0dot(excite):
+        return FlutterProblem.from_case(case.steady_case(0.96), cupydo_modes(), density=0.06339,
+                                        settings=ResponseSettings(excite_mode=excite)).q0dot
+
+    one, two, both = q0dot(1), q0dot(2), q0dot((1, 2))
+    assert np.count_nonzero(one) == 1 and np.count_nonzero(two) == 1
+    assert np.array_equal(both, one + two)
+    with pytest.raises(ValueError, match="excite_mode: must be in 1..4"):
+        q0dot((1, 5))
+    assert FlutterCase.model_validate({**d, "flutter": {**d["flutter"], "excite_mode": [3, 4]}}).flutter.excite_mode == [3, 4]
+    with pytest.raises(ValidationError, match="excite_mode"):
+        FlutterCase.model_validate({**d, "flutter": {**d["flutter"], "excite_mode": [3, 3]}})

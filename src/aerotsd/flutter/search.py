@@ -317,9 +317,9 @@ class ResponseSettings:
     periods : record length in periods of the lowest in-vacuo mode (or of the flutter-frequency
         estimate, if lower).
     max_inner, inner_tol, q_tol, time_order, integrator : passed to ``aeroelastic_response``.
-    perturbation : initial velocity of mode ``excite_mode`` (1-based) such that, undamped, its
-        largest normal deflection (one wing; splined by parts: its largest translation) would reach
-        ``perturbation`` root chords.
+    perturbation : initial velocity of mode ``excite_mode`` (1-based; or of each of a tuple of
+        modes) such that, undamped, its largest normal deflection (one wing; splined by parts: its
+        largest translation) would reach ``perturbation`` root chords.
     skip_fraction : start of the record left out of the identification (start-up transient).
     extra_order : poles beyond 2 per structural mode in the pencil (aerodynamic lags, transients).
     min_amplitude : smallest normalised modal amplitude accepted as an aeroelastic mode.
@@ -343,7 +343,7 @@ class ResponseSettings:
     time_order: int = 2
     integrator: str = "state_transition"
     perturbation: float = 1e-4
-    excite_mode: int = 1
+    excite_mode: int | tuple[int, ...] = 1
     skip_fraction: float = 0.1
     extra_order: int = 2
     min_amplitude: float = 0.02
@@ -405,14 +405,14 @@ class FlutterProblem:
         self.settings = settings or ResponseSettings()
         self.model = model.to_si()
         s = self.settings
-        m = s.excite_mode - 1
-        if not 0 <= m < self.model.n_modes:
+        excited = (s.excite_mode,) if isinstance(s.excite_mode, int) else tuple(s.excite_mode)
+        if not excited or not all(1 <= m <= self.model.n_modes for m in excited):
             raise ValueError(f"excite_mode: must be in 1..{self.model.n_modes}; got {s.excite_mode}")
         if parts is not None:
             self.modes = spline_modes_by_parts(self.model, run.blocks, parts, c_ref=float(run.c_ref),
                                                length_scale=self.length_scale, exclude=exclude)
             self.bc = modal_conditions(run.blocks, self.modes)
-            peak_m = float(np.max(np.linalg.norm(self.model.mode_shapes[m, :, :3], axis=1)))   # largest translation
+            peaks = [float(np.max(np.linalg.norm(self.model.mode_shapes[m - 1, :, :3], axis=1))) for m in excited]
         else:
             if getattr(run, "multiblock", False):
                 raise ValueError("parts: a run of several blocks is splined by parts (structure.parts)")
@@ -423,12 +423,14 @@ class FlutterProblem:
             bc = SurfaceCondition(self.grid, run.bc.base_up, run.bc.base_lo, 0.0, self.modes.shapes)
             bc.base_up, bc.base_lo = run.bc.base_up.copy(), run.bc.base_lo.copy()   # static slopes, alpha included
             self.bc = bc
-            peak_m = float(np.max(np.abs(self.model.component("T3")[m])))
-        if peak_m == 0.0:
-            raise ValueError(f"excite_mode: mode {m + 1} has no translation at any node")
+            peaks = [float(np.max(np.abs(self.model.component("T3")[m - 1]))) for m in excited]
+        for m, peak_m in zip(excited, peaks):
+            if peak_m == 0.0:
+                raise ValueError(f"excite_mode: mode {m} has no translation at any node")
         self._state = [_save_state(b) for b in block_solvers(self.solver)]
         self.q0dot = np.zeros(self.model.n_modes)
-        self.q0dot[m] = self.model.omegas[m] * s.perturbation * self.c_ref / peak_m     # 1/s
+        for m, peak_m in zip(excited, peaks):
+            self.q0dot[m - 1] = self.model.omegas[m - 1] * s.perturbation * self.c_ref / peak_m     # 1/s
         self.steady_wall_time_s = float(getattr(run, "stats", {}).get("wall_time_s", 0.0))
 
     @classmethod

@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Literal
 
 import yaml
-from pydantic import Field, PrivateAttr, field_validator, model_validator
+from pydantic import Field, PositiveInt, PrivateAttr, field_validator, model_validator
 
 from .case import (Block, Case, CaseError, Coefficients, Geometry, Grid, SteadyRun, _Model, check_name,
                    read_case_file)
@@ -205,7 +205,17 @@ class FlutterSpec(_Model):
     integrator: Literal["state_transition", "state_transition_zoh", "rk5"] = Field(
         "state_transition", description="structural integrator (seed eq. 6)")
     perturbation: float = Field(1e-4, gt=0.0, le=0.05, description="peak deflection of the excited mode, root chords")
-    excite_mode: int = Field(1, ge=1, description="mode given the initial velocity, 1-based")
+    excite_mode: PositiveInt | list[PositiveInt] = Field(
+        1, description="mode (or modes) given the initial velocity, 1-based; a mirror-symmetric model excited in "
+        "antisymmetric modes only shows no symmetric flutter (those coordinates stay at round-off): excite one "
+        "of each, e.g. [3, 4]")
+
+    @field_validator("excite_mode")
+    @classmethod
+    def _distinct_modes(cls, v):
+        if isinstance(v, list) and (not v or len(set(v)) != len(v)):
+            raise ValueError(f"give one mode or a list of distinct modes; got {v}")
+        return v
     skip_fraction: float = Field(0.1, ge=0.0, lt=0.9, description="start of the record left out of the "
                                  "identification (start-up transient)")
     unloaded_damping_tol: float = Field(2.5e-3, ge=0.0, lt=0.1, description="an identified mode within this of an "
