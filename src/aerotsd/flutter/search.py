@@ -591,9 +591,10 @@ def response_damping(problem: FlutterProblem, velocity: float, log=None, *, dens
 def split_weak(modes, min_excitation: float) -> tuple[tuple, tuple]:
     """(excited, weak) identified modes: weak when the mode's ``excitation`` (its share of the
     record, :func:`identify_coupled_modes`) is below ``min_excitation``. The damping of a mode that
-    small is the identification's noise, not the flow's (on the transonic tail such modes held
-    0.7 % of the record at most and showed damping ratios to -0.025, the flutter modes 1.1-80 %);
-    as the least damped mode it would make the search cross zero on noise. A mode without an excitation (NaN: an earlier file) is kept."""
+    small can be the identification's noise, not the flow's; as the least damped mode it would
+    make the search cross zero on noise. A clean but weakly excited flutter mode is passed over
+    too (the share alone does not tell the two apart). A mode without an excitation (NaN: an
+    earlier file) is kept."""
     weak = tuple(m for m in modes if m.excitation < min_excitation)
     return tuple(m for m in modes if not m.excitation < min_excitation), weak
 
@@ -772,9 +773,9 @@ def _tracked_mode(stable: DampingSample, unstable: DampingSample, match: float =
     """(damping, frequency) in ``stable`` of the mode nearest in frequency (within ``match``,
     relative) to the critical mode of ``unstable``: among its kept modes, or, if none is that near,
     among those passed over (the unstable mode may have been passed over when stable); its
-    critical mode if none is that near. A passed-over mode never displaces a kept one: on the
-    horizontal tail alone at M = 0.90 an unloaded 22.33 Hz mode (+0.00003) lay nearer the unstable
-    21.90 Hz than the flutter branch's 22.47 Hz (+0.039) and would have stopped the search at once.
+    critical mode if none is that near. A passed-over mode never displaces a kept one: an unloaded
+    mode sitting at its structural damping next to the flutter branch would otherwise stop the
+    search at the stable sample.
 
     Modes within ``ambiguity`` (relative to the unstable frequency) of that nearest one, as two
     modes about to coalesce are, cannot be told apart by frequency: the least damped of them is
