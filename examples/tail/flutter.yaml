@@ -6,11 +6,19 @@
 # vertical fuselage plate move in the same modes (same mass, damping and stiffness) but carry no
 # aerodynamic forces (seed). The 29 MYSTRAN modes of structure/ (python make_structure.py writes
 # structure/modes.h5) are splined by the parts of structure/structure.yaml, each onto its own surface
-# (README.md). Outputs: OUTDIR/combined/ and OUTDIR/ht_only/.
+# (README.md). Both configurations are mirror symmetric (alpha = beta = 0, the fin in the plane of
+# symmetry), so their symmetric and antisymmetric modes do not couple: each family is searched as a
+# model of its own (the half-model practice), excited in its first horizontal-tail mode, and a
+# configuration's flutter is the lower of its two. The families by the left and right horizontal tails
+# (structure/modes.csv): 8 symmetric modes, 21 antisymmetric. Outputs: OUTDIR/<model name>/.
 name: tail_flutter
 models:
-  - {name: combined, case: steady_M090.yaml}
-  - {name: ht_only, case: steady_ht_only_M090.yaml, exclude: [vfus, fin, rudder]}
+  - {name: combined_sym, case: steady_M090.yaml, modes: &sym [4, 7, 10, 13, 16, 17, 21, 24], excite_mode: 4}
+  - {name: combined_anti, case: steady_M090.yaml,
+     modes: &anti [1, 2, 3, 5, 6, 8, 9, 11, 12, 14, 15, 18, 19, 20, 22, 23, 25, 26, 27, 28, 29], excite_mode: 3}
+  - {name: ht_only_sym, case: steady_ht_only_M090.yaml, exclude: [vfus, fin, rudder], modes: *sym, excite_mode: 4}
+  - {name: ht_only_anti, case: steady_ht_only_M090.yaml, exclude: [vfus, fin, rudder], modes: *anti,
+     excite_mode: 3}
 structure:
   source: structure/modes.h5
   parts: structure/structure.yaml     # length_scale 1.6 m per root chord from there
@@ -25,12 +33,11 @@ flutter:
     - {mach: 0.85, density: 1.225, velocity_guess: 200.0}
     - {mach: 0.90, density: 1.225, velocity_guess: 200.0}
     - {mach: 0.95, density: 1.225, velocity_guess: 200.0}
-  steps_per_period: 12   # of the highest mode kept (102.4 Hz): dt_s = 0.81 ms, dt = 0.10 c_r/U at 200 m/s
-  periods: 6.0           # of the lowest mode (10.2 Hz): 722 steps per response; 3-4 periods do not resolve the flutter mode from its neighbours 2 Hz away, 5-8 agree (README.md)
+  steps_per_period: 12   # of the highest mode kept (antisymmetric 102.4 Hz, symmetric 82.6 Hz): dt_s = 0.81 / 1.01 ms
+  periods: 6.0           # of the lowest mode kept (10.2 / 15.7 Hz): 722 / 378 steps per response; with all 29 modes 3-4 periods did not resolve the flutter mode from its neighbours 2 Hz away, 5-8 agreed (README.md)
   max_inner: 12
   # the linear cross-check (--aero dlm, M < 1): 16 strips per root chord of span (12 per tail, 16 on the
   # fin), 12 chordwise boxes (a box edge on the rudder's hinge line at 75 % chord)
   dlm: {n_span: 16, n_chord: 12}
-  excite_mode: 3         # the horizontal tails' antisymmetric bending with rotation on the pivots
 output:
   title: "Horizontal + vertical tail: flutter at constant Mach number"

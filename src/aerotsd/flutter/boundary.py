@@ -107,12 +107,21 @@ def load_structure(spec, base_dir: Path | None = None):
     return model.with_damping(structural_g=spec.structural_g)
 
 
+def file_mode_number(position: int, kept) -> int:
+    """The modes-file number of the mode at 1-based ``position`` among the modes kept
+    (structure.modes; None: all kept); 0 (no mode) stays 0."""
+    return int(kept[position - 1]) if kept is not None and position > 0 else int(position)
+
+
 def suffix_of(source: str) -> str:
     return Path(source).suffix.lower() if source not in ("cupydo", "agard_plate") else ""
 
 
-def response_settings(f, mach: float) -> ResponseSettings:
-    """Response settings of the ``flutter`` section ``f`` at Mach number ``mach``."""
+def response_settings(f, mach: float, kept=None) -> ResponseSettings:
+    """Response settings of the ``flutter`` section ``f`` at Mach number ``mach``; ``kept``: the
+    mode numbers kept (structure.modes; the excited modes are numbered as in the modes file)."""
+    from ..io.flutter_case import excited_positions
+
     steps = f.steps_per_period
     if mach >= 1.0 and f.steps_per_period_supersonic is not None:
         steps = f.steps_per_period_supersonic
@@ -120,7 +129,7 @@ def response_settings(f, mach: float) -> ResponseSettings:
                             max_inner=f.max_inner,
                             inner_tol=f.inner_tol, q_tol=f.q_tol, time_order=f.time_order, integrator=f.integrator,
                             perturbation=f.perturbation,
-                            excite_mode=tuple(f.excite_mode) if isinstance(f.excite_mode, list) else f.excite_mode, skip_fraction=f.skip_fraction,
+                            excite_mode=excited_positions(kept, f.excite_mode), skip_fraction=f.skip_fraction,
                             unloaded_damping_tol=f.unloaded_damping_tol,
                             unloaded_frequency_tol=f.unloaded_frequency_tol,
                             min_excitation=f.min_excitation, channel_floor=f.channel_floor,
@@ -179,7 +188,7 @@ def solve_point(case, base_dir, point, model, *, threads: int | None = None, ver
             parts = parts_from_structure(Path(base_dir or ".") / s.parts)
         aero_base = base_dir if case.case is None else (Path(base_dir or ".") / case.case).parent
         prob = FlutterProblem.from_case(case.steady_case(point.mach), model, base_dir=aero_base, density=rho,
-                                        mass_ratio=point.mass_ratio, settings=response_settings(f, point.mach), x0=s.x0,
+                                        mass_ratio=point.mass_ratio, settings=response_settings(f, point.mach, s.modes), x0=s.x0,
                                         parts=parts, length_scale=case.length_scale(), exclude=tuple(s.exclude),
                                         progress=progress)
         levels = prob.pseudo_levels
@@ -196,6 +205,7 @@ def solve_point(case, base_dir, point, model, *, threads: int | None = None, ver
                           b_s=f.b_s, omega_alpha=f.omega_alpha, b_ref=case.reference_semichord(),
                           structural_g=s.structural_g, search=point.search, altitude_m=point.altitude_m, log=log,
                           replay=replay, on_sample=on_sample, progress=progress)
+        fp.critical_mode = file_mode_number(fp.critical_mode, s.modes)
     except Exception as exc:   # noqa: BLE001 -- one failed point must not stop the others
         fp = FlutterPoint.failed(point, f"{type(exc).__name__}: {exc}", samples=getattr(exc, "samples", []),
                                  structural_g=s.structural_g)

@@ -67,6 +67,7 @@ def dlm_point(case, point, model, lattice, boxes) -> tuple[FlutterPoint, dict]:
     """k-method flutter of one point (density search or matched); never raises (a failure gives
     status "failed")."""
     from ..atmosphere import isa
+    from .boundary import file_mode_number
 
     f, d = case.flutter, case.flutter.dlm
     t0 = _time.perf_counter()
@@ -110,7 +111,8 @@ def dlm_point(case, point, model, lattice, boxes) -> tuple[FlutterPoint, dict]:
                                b_s=f.b_s, omega_alpha=f.omega_alpha, altitude_m=h)
         fp = FlutterPoint(mach=point.mach, density=rho, mass_ratio=point.mass_ratio, flutter_speed_m_s=V,
                           flutter_frequency_hz=res.frequency_hz, message=method, structural_g=g,
-                          critical_mode=res.branch + 1, search=point.search, **qty)
+                          critical_mode=file_mode_number(res.branch + 1, case.structure.modes), search=point.search,
+                          **qty)
     fp.wall_time_s = _time.perf_counter() - t0
     return fp, res.table
 

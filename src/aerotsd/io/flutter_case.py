@@ -206,9 +206,10 @@ class FlutterSpec(_Model):
         "state_transition", description="structural integrator (seed eq. 6)")
     perturbation: float = Field(1e-4, gt=0.0, le=0.05, description="peak deflection of the excited mode, root chords")
     excite_mode: PositiveInt | list[PositiveInt] = Field(
-        1, description="mode (or modes) given the initial velocity, 1-based; a mirror-symmetric model excited in "
-        "antisymmetric modes only shows no symmetric flutter (those coordinates stay at round-off): excite one "
-        "of each, e.g. [3, 4]")
+        1, description="mode (or modes) given the initial velocity, numbered as in the modes file (one of "
+        "structure.modes when given); a mirror-symmetric model excited in antisymmetric modes only shows no "
+        "symmetric flutter (those coordinates stay at round-off): excite one of each, e.g. [3, 4], or search each "
+        "symmetry family as its own model (models[].modes)")
 
     @field_validator("excite_mode")
     @classmethod
@@ -277,11 +278,45 @@ class ModelSpec(_Model):
     name: str = Field(description="model name (its output folder under OUTDIR)")
     case: str = Field(description="aerodynamic case file of the model (relative to the flutter case file)")
     exclude: list[str] = Field([], description="parts left without aerodynamic forces (replaces structure.exclude)")
+    modes: list[int] | None = Field(None, description="mode numbers kept, 1-based (replaces structure.modes), e.g. "
+                                                      "one symmetry family of a mirror-symmetric configuration")
+    excite_mode: PositiveInt | list[PositiveInt] | None = Field(
+        None, description="mode (or modes) given the initial velocity (replaces flutter.excite_mode)")
 
     @field_validator("name")
     @classmethod
     def _name(cls, v):
         return check_name(v)
+
+    @field_validator("modes")
+    @classmethod
+    def _modes(cls, v):
+        return StructureSpec._modes(v)
+
+    @field_validator("excite_mode")
+    @classmethod
+    def _excite(cls, v):
+        return FlutterSpec._distinct_modes(v)
+
+
+def _check_excited(kept, excite, where: str) -> None:
+    """The excited modes must be among the modes kept (file numbering)."""
+    if kept is None:
+        return
+    missing = [m for m in ([excite] if isinstance(excite, int) else excite) if m not in kept]
+    if missing:
+        raise ValueError(f"{where}: excite_mode {missing} not among the modes kept {list(kept)} (modes are numbered "
+                         "as in the modes file)")
+
+
+def excited_positions(kept, excite):
+    """The 1-based positions among the kept modes of the excited modes (file numbering; ``kept``
+    None: all modes kept, the numbers are the positions)."""
+    nums = (excite,) if isinstance(excite, int) else tuple(excite)
+    if kept is None:
+        return nums[0] if len(nums) == 1 and isinstance(excite, int) else nums
+    pos = tuple(list(kept).index(m) + 1 for m in nums)
+    return pos[0] if isinstance(excite, int) else pos
 
 
 class FlutterCase(_Model):
@@ -320,7 +355,12 @@ class FlutterCase(_Model):
             if self.structure.parts is None:
                 raise ValueError("structure.parts: required with models (the structure description whose parts "
                                  "are splined onto each model's surfaces)")
+            for i, m in enumerate(self.models):
+                _check_excited(m.modes if m.modes is not None else self.structure.modes,
+                               m.excite_mode if m.excite_mode is not None else self.flutter.excite_mode,
+                               f"models[{i}] ({m.name})")
             return self
+        _check_excited(self.structure.modes, self.flutter.excite_mode, "flutter")
         if (self.geometry is None) == (self.case is None):
             raise ValueError("geometry: give geometry (one wing) or case (a configuration file), not both")
         if self.case is not None and self.structure.parts is None:
@@ -334,8 +374,11 @@ class FlutterCase(_Model):
             return [(self.name, self)]
         out = []
         for m in self.models:
+            st = dict(exclude=list(m.exclude)) | ({} if m.modes is None else dict(modes=list(m.modes)))
+            fl = {} if m.excite_mode is None else dict(excite_mode=m.excite_mode)
             c = self.model_copy(update=dict(name=f"{self.name}_{m.name}", case=m.case, models=None,
-                                            structure=self.structure.model_copy(update=dict(exclude=list(m.exclude)))))
+                                            structure=self.structure.model_copy(update=st),
+                                            flutter=self.flutter.model_copy(update=fl)))
             c._base_dir = self._base_dir
             out.append((m.name, c))
         return out
