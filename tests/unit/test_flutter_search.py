@@ -804,3 +804,129 @@ def test_several_modes_excited_each_as_if_alone():
     assert FlutterCase.model_validate({**d, "flutter": {**d["flutter"], "excite_mode": [3, 4]}}).flutter.excite_mode == [3, 4]
     with pytest.raises(ValidationError, match="excite_mode"):
         FlutterCase.model_validate({**d, "flutter": {**d["flutter"], "excite_mode": [3, 3]}})
+
+
+# ---- symmetry families as models, the speed sweep, re-identification on resume -----------------
+
+def _dip(v):
+    """Damping with three crossings: unstable between 80 and 140 (a transonic dip) and above 210."""
+    return 1e-4 * (v - 80.0) * (v - 140.0) * (v - 210.0) / -1e3
+
+
+def test_sweep_finds_the_lowest_crossing_a_guess_misses():
+    calls = []
+
+    def f(v):
+        calls.append(v)
+        return _dip(v)
+
+    root, _ = find_zero_crossing(f, 200.0, growth=1.1, f_tol=1e-9, x_rtol=1e-9, max_evals=60)
+    assert root == pytest.approx(210.0, rel=1e-6)               # from 200 the upper crossing only
+    calls.clear()
+    root, ev = find_zero_crossing(f, 200.0, growth=1.1, f_tol=1e-9, x_rtol=1e-9, max_evals=60,
+                                  sweep=[60.0, 100.0, 150.0, 200.0])
+    assert root == pytest.approx(80.0, rel=1e-6)
+    assert calls[:2] == [60.0, 100.0] and max(calls) <= 100.0   # the sweep stops at its first unstable speed
+    assert len(calls) == len(set(calls))                         # no speed computed twice
+    # first sweep speed unstable: the bracket steps down from it; all stable: from the guess
+    root, _ = find_zero_crossing(f, 200.0, growth=1.1, f_tol=1e-9, x_rtol=1e-9, max_evals=60, sweep=[100.0])
+    assert root == pytest.approx(80.0, rel=1e-6)
+    root, _ = find_zero_crossing(f, 200.0, growth=1.1, f_tol=1e-9, x_rtol=1e-9, max_evals=60, sweep=[60.0, 70.0])
+    assert root == pytest.approx(210.0, rel=1e-6)
+
+
+def test_sweep_must_ascend_and_belongs_to_a_density_search():
+    from pydantic import ValidationError
+
+    from aerotsd.io.flutter_case import FlutterPointSpec
+
+    assert FlutterPointSpec(mach=0.9, density=1.2, velocity_guess=200.0, sweep=[80, 100]).sweep == [80.0, 100.0]
+    for bad in ([100, 80], [80, 80], [-1.0, 50], []):
+        with pytest.raises(ValidationError, match="sweep"):
+            FlutterPointSpec(mach=0.9, density=1.2, velocity_guess=200.0, sweep=bad)
+    with pytest.raises(ValidationError, match="sweep"):
+        FlutterPointSpec(mach=0.9, search="matched", altitude_m=3000.0, sweep=[80, 100])
+
+
+def _models_case(**model_extra):
+    from aerotsd.io.flutter_case import FlutterCase
+
+    m = dict(name="sym", case="c.yaml", modes=[2, 4], excite_mode=4) | model_extra
+    return FlutterCase.model_validate(dict(name="two", structure=dict(source="m.h5", parts="p.yaml"),
+                                           flutter=dict(points=[dict(mach=0.5, density=1.2, velocity_guess=100.0)],
+                                                        excite_mode=1),
+                                           models=[m, dict(name="all", case="c.yaml")]))
+
+
+def test_models_keep_their_own_modes_and_excitation():
+    from pydantic import ValidationError
+
+    from aerotsd.flutter.boundary import file_mode_number, response_settings
+    from aerotsd.io.flutter_case import excited_positions
+
+    (n1, c1), (n2, c2) = _models_case().model_cases()
+    assert (c1.structure.modes, c1.flutter.excite_mode) == ([2, 4], 4)
+    assert (c2.structure.modes, c2.flutter.excite_mode) == (None, 1)
+    # excite_mode is numbered as in the modes file: mode 4 is the second of the modes kept
+    assert response_settings(c1.flutter, 0.5, c1.structure.modes).excite_mode == 2
+    assert excited_positions([2, 4, 7], [7, 2]) == (3, 1) and excited_positions(None, [3, 4]) == (3, 4)
+    assert file_mode_number(2, [2, 4]) == 4 and file_mode_number(0, [2, 4]) == 0 and file_mode_number(3, None) == 3
+    with pytest.raises(ValidationError, match=r"models\[0\] \(sym\): excite_mode \[3\] not among the modes kept"):
+        _models_case(excite_mode=3)
+    with pytest.raises(ValidationError, match="modes"):
+        _models_case(modes=[2, 2])
+
+
+def test_analysis_settings_leave_the_responses_fingerprint_alone():
+    from aerotsd.flutter.store import analysis_stamp, fingerprint, legacy_fingerprint
+    from aerotsd.io.flutter_case import FlutterCase, flutter_case_to_yaml
+
+    base = dict(name="tiny", geometry=dict(planform="agard445", section="NACA 65A004"),
+                flutter=dict(points=[dict(mach=0.96, density=0.06339, velocity_guess=309.0)]))
+    pt = FlutterCase.model_validate(base).flutter.points[0]
+
+    def stamps(**flutter):
+        c = FlutterCase.model_validate({**base, "flutter": {**base["flutter"], **flutter}})
+        t = flutter_case_to_yaml(c)
+        return fingerprint(t, pt), analysis_stamp(t, pt), legacy_fingerprint(t, pt)
+
+    ref = stamps()
+    for k, v in (("min_excitation", 0.01), ("extra_order", 10), ("growth", 1.2), ("max_samples", 20)):
+        got = stamps(**{k: v})
+        assert got[0] == ref[0] and got[1] != ref[1], k          # same responses, read differently
+    assert stamps(extra_order=10)[2] == ref[2]                   # added since: not in an earlier file's stamp
+    assert stamps(min_excitation=0.01)[2] != ref[2]              # earlier files stamped their settings
+    assert stamps(steps_per_period=16)[0] != ref[0]              # other responses
+    swept = pt.model_copy(update=dict(sweep=[100.0, 200.0]))
+    t = flutter_case_to_yaml(FlutterCase.model_validate(base))
+    assert fingerprint(t, swept) == ref[0] and analysis_stamp(t, swept) != ref[1]
+
+
+def test_finished_checkpoint_with_other_analysis_is_searched_again(tmp_path):
+    from aerotsd.flutter.store import load_checkpoint, save_checkpoint
+
+    s = _sample(300.0, 0.01, 13.1)
+    pt = FlutterPoint(mach=0.96, density=0.5, mass_ratio=None, flutter_speed_m_s=310.0, flutter_frequency_hz=13.5,
+                      fsi=math.nan, freq_ratio=math.nan, samples=[s])
+    ck = save_checkpoint(tmp_path / "M0.960.h5", "abc", [s], pt, analysis="one")
+    samples, done, why = load_checkpoint(ck, "abc", "one")
+    assert done is not None and why == ""
+    samples, done, why = load_checkpoint(ck, "abc", "two")
+    assert done is None and len(samples) == 1 and "identified again" in why
+    assert load_checkpoint(ck, "old", "one", legacy="abc")[1] is not None
+    assert load_checkpoint(ck, "xyz", "one")[0] == []
+
+
+def test_replayed_response_is_identified_again_from_its_record():
+    # a response saved when min_excitation passed its weak growing 47 Hz mode over is, replayed
+    # with min_excitation 0, identified from its record: that mode is then the critical one
+    q, dt = _two_mode_record(a2=2.5e-4, z2=-0.005, roundoff=1e-13)
+    prob = _RecordProblem(q, dt)
+    saved = S.response_damping(prob, 100.0)
+    assert saved.frequency_hz == pytest.approx(20.0, rel=1e-6)
+    prob.settings = S.ResponseSettings(skip_fraction=0.0, extra_order=0, min_excitation=0.0)
+    again = S.reidentify(prob, saved)
+    assert again.frequency_hz == pytest.approx(47.0, rel=1e-6) and again.damping_ratio == pytest.approx(-0.005, rel=1e-3)
+    assert again.unloaded == ()
+    fresh = S.response_damping(prob, 100.0)
+    assert (fresh.frequency_hz, fresh.damping_ratio) == (again.frequency_hz, again.damping_ratio)

@@ -33,7 +33,8 @@ from pathlib import Path
 import numpy as np
 
 from .search import FlutterPoint, FlutterProblem, ResponseSettings, find_flutter, inner_note
-from .store import cached_sample, checkpoint_path, fingerprint, load_checkpoint, save_checkpoint, write_point_group
+from .store import (analysis_stamp, cached_sample, checkpoint_path, fingerprint, legacy_fingerprint, load_checkpoint,
+                    save_checkpoint, write_point_group)
 
 __all__ = ["CSV_COLUMNS", "load_structure", "check_time_steps", "response_settings", "solve_point", "run_flutter_case", "write_boundary_csv", "write_samples_csv",
            "write_flutter_h5", "read_boundary_csv"]
@@ -129,7 +130,7 @@ def response_settings(f, mach: float, kept=None) -> ResponseSettings:
                             max_inner=f.max_inner,
                             inner_tol=f.inner_tol, q_tol=f.q_tol, time_order=f.time_order, integrator=f.integrator,
                             perturbation=f.perturbation,
-                            excite_mode=excited_positions(kept, f.excite_mode), skip_fraction=f.skip_fraction,
+                            excite_mode=excited_positions(kept, f.excite_mode), skip_fraction=f.skip_fraction, extra_order=f.extra_order,
                             unloaded_damping_tol=f.unloaded_damping_tol,
                             unloaded_frequency_tol=f.unloaded_frequency_tol,
                             min_excitation=f.min_excitation, channel_floor=f.channel_floor,
@@ -162,19 +163,20 @@ def solve_point(case, base_dir, point, model, *, threads: int | None = None, ver
     if checkpoint is not None:
         from ..io.flutter_case import flutter_case_to_yaml
 
-        stamp = fingerprint(flutter_case_to_yaml(case), point)
+        text = flutter_case_to_yaml(case)
+        stamp, analysis = fingerprint(text, point), analysis_stamp(text, point)
         if resume:
-            saved, done, why = load_checkpoint(checkpoint, stamp)
+            saved, done, why = load_checkpoint(checkpoint, stamp, analysis, legacy_fingerprint(text, point))
             if done is not None:
                 if log:
                     log(f"M {point.mach:.3f}: finished in {checkpoint.name} ({done.status}): not recomputed")
                 return done
             if log and saved:
                 log(f"M {point.mach:.3f}: {len(saved)} saved response(s) in {checkpoint.name} are replayed")
-            elif log and why != "no checkpoint":
+            if log and why and why != "no checkpoint":
                 log(f"M {point.mach:.3f}: {why}")
     replay = (lambda v: cached_sample(saved, v)) if saved else None
-    on_sample = (lambda smp: save_checkpoint(checkpoint, stamp, smp)) if checkpoint is not None else None
+    on_sample = (lambda smp: save_checkpoint(checkpoint, stamp, smp, analysis=analysis)) if checkpoint is not None else None
     try:
         rho = point.density
         if rho is None:                       # matched search: start at the ISA density of its altitude
@@ -204,7 +206,7 @@ def solve_point(case, base_dir, point, model, *, threads: int | None = None, ver
                           damping_tol=f.damping_tol, speed_rtol=f.speed_rtol, max_samples=f.max_samples,
                           b_s=f.b_s, omega_alpha=f.omega_alpha, b_ref=case.reference_semichord(),
                           structural_g=s.structural_g, search=point.search, altitude_m=point.altitude_m, log=log,
-                          replay=replay, on_sample=on_sample, progress=progress)
+                          replay=replay, on_sample=on_sample, progress=progress, sweep=point.sweep or ())
         fp.critical_mode = file_mode_number(fp.critical_mode, s.modes)
     except Exception as exc:   # noqa: BLE001 -- one failed point must not stop the others
         fp = FlutterPoint.failed(point, f"{type(exc).__name__}: {exc}", samples=getattr(exc, "samples", []),
@@ -216,7 +218,7 @@ def solve_point(case, base_dir, point, model, *, threads: int | None = None, ver
     if log and note:
         log(f"M {point.mach:.3f}: note: {note}")
     if checkpoint is not None:
-        save_checkpoint(checkpoint, stamp, fp.samples, fp)
+        save_checkpoint(checkpoint, stamp, fp.samples, fp, analysis)
     if log and fp.status == "ok":
         log(f"M {point.mach:.3f}: {point_summary(fp)} ({len(fp.samples)} responses, {fp.wall_time_s:.0f} s)")
     return fp

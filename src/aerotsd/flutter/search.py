@@ -38,6 +38,7 @@ from __future__ import annotations
 import csv
 import inspect
 import math
+import re
 import time as _time
 from dataclasses import dataclass, field
 from importlib import resources
@@ -540,8 +541,34 @@ def response_damping(problem: FlutterProblem, velocity: float, log=None, *, dens
     if h.inner:
         inner = np.asarray(h.inner)
         smp.inner_mean, smp.inner_at_max = float(inner.mean()), float(np.mean(inner >= s.max_inner))
+    identify_response(problem, smp, h.arrays()["q"], diverged)
+    if smp.error:
+        return smp
+    crit = min(smp.modes, key=lambda m: m.damping_ratio)
+    if log:
+        ld = "" if smp.log_decrement_damping is None else f" (log dec {smp.log_decrement_damping:+.4f})"
+        cut = "" if smp.note is None else f"; flow diverged at step {len(h.q) + 1}, identified before it"
+        un = f", {len(smp.unloaded)} unloaded mode(s) passed over" if smp.unloaded else ""
+        log(f"  M {problem.mach:.3f}  V {velocity:7.2f} m/s: critical mode {crit.frequency_hz:6.2f} Hz, "
+            f"damping {crit.damping_ratio:+.4f}{ld}; {len(h.q)} steps, inner {smp.inner_mean:.1f} of "
+            f"{s.max_inner} ({100 * smp.inner_at_max:.0f} % at max){cut}{un}, {smp.wall_time_s:.1f} s")
+    return smp
+
+
+def identify_response(problem: FlutterProblem, smp: DampingSample, q: np.ndarray, diverged: str | None = None
+                      ) -> DampingSample:
+    """Identify the record ``q`` (steps x modes) of the response ``smp`` with the problem's settings
+    and set its modes, passed-over modes, critical damping and frequency, log-decrement check (or
+    ``error``); ``diverged``: the flow solver's message when the response stopped early (only the
+    linear growth is identified, see :func:`response_damping`). Used for new responses and for
+    the saved ones of a resumed search (their identification then follows the current settings)."""
+    s = problem.settings
+    dt_s, n = smp.dt_s, smp.n_steps
+    smp.error = smp.note = None
+    smp.modes, smp.unloaded, smp.log_decrement_damping = (), (), None
+    smp.damping_ratio = smp.frequency_hz = math.nan
     f = problem.model.frequencies_hz
-    q = h.arrays()["q"]
+    q = np.asarray(q, float)
     if diverged:
         # identify the linear growth only: up to 90 % of the steps, and before the largest
         # coordinate exceeds GROWTH_CUT times its first-period maximum (the blow-up is not modal)
@@ -552,10 +579,10 @@ def response_damping(problem: FlutterProblem, velocity: float, log=None, *, dens
             over = np.flatnonzero(a > GROWTH_CUT * a[:n_min].max())
             end = min(int(0.9 * len(q)), int(over[0]) if over.size else len(q))
         if end < n_min:
-            smp.error = diverged + (f" (after {len(h.q)} of {n} steps, {end} of them in the linear range: "
+            smp.error = diverged + (f" (after {len(q)} of {n} steps, {end} of them in the linear range: "
                                     f"too short to identify)")
             return smp
-        q = q[:end]
+        n_all, q = len(q), q[:end]
     try:
         m_g = getattr(problem.model, "generalized_masses", None)
         weights = np.sqrt(np.ones_like(f) if m_g is None else np.asarray(m_g, float)) * 2.0 * math.pi * f
@@ -573,18 +600,11 @@ def response_damping(problem: FlutterProblem, velocity: float, log=None, *, dens
     crit = modes[k]
     if diverged:
         if not crit.damping_ratio < 0.0:
-            smp.error = diverged + f" (the {len(h.q)} steps before show no growing mode)"
+            smp.error = diverged + f" (the {n_all} steps before show no growing mode)"
             return smp
-        smp.note = diverged + f"; identified from the first {len(q)} of the {len(h.q)} steps before"
+        smp.note = diverged + f"; identified from the first {len(q)} of the {n_all} steps before"
     smp.modes, smp.damping_ratio, smp.frequency_hz = modes, crit.damping_ratio, crit.frequency_hz
     smp.log_decrement_damping = _log_decrement_check(q, dt_s, modes + smp.unloaded, k, s.skip_fraction)
-    if log:
-        ld = "" if smp.log_decrement_damping is None else f" (log dec {smp.log_decrement_damping:+.4f})"
-        cut = "" if smp.note is None else f"; flow diverged at step {len(h.q) + 1}, identified before it"
-        un = f", {len(smp.unloaded)} unloaded mode(s) passed over" if smp.unloaded else ""
-        log(f"  M {problem.mach:.3f}  V {velocity:7.2f} m/s: critical mode {crit.frequency_hz:6.2f} Hz, "
-            f"damping {crit.damping_ratio:+.4f}{ld}; {len(h.q)} steps, inner {smp.inner_mean:.1f} of "
-            f"{s.max_inner} ({100 * smp.inner_at_max:.0f} % at max){cut}{un}, {smp.wall_time_s:.1f} s")
     return smp
 
 
@@ -623,6 +643,24 @@ def reclassify(problem, smp: DampingSample) -> DampingSample:
     return smp
 
 
+def _diverged_message(smp: DampingSample) -> str | None:
+    """The flow solver's message of a saved response that stopped early (its note or error), or None."""
+    for txt in (smp.note, smp.error):
+        if txt and txt.startswith("flow diverged"):
+            return re.split(r" \(after | \(the |; identified from |; identification failed", txt)[0]
+    return None
+
+
+def reidentify(problem, smp: DampingSample) -> DampingSample:
+    """A saved response identified again from its record with the problem's current settings
+    (:func:`identify_response`); without a record its saved modes are split again
+    (:func:`reclassify`)."""
+    q = None if smp.history is None else np.asarray(smp.history.q, float)
+    if q is None or q.ndim != 2 or q.shape[0] < 2:
+        return reclassify(problem, smp)
+    return identify_response(problem, smp, q, _diverged_message(smp))
+
+
 def _pole_fit(q: np.ndarray, dt_s: float, modes, skip_fraction: float):
     """(record y, basis, coefficients) of the least-squares fit of a constant and the identified
     modes' known poles (columns 1 + 2k, 2 + 2k: Re and Im of exp(s_k t)) to every coordinate of
@@ -654,7 +692,7 @@ def _log_decrement_check(q: np.ndarray, dt_s: float, modes, k: int, skip_fractio
 # ---- bracketing and refinement ------------------------------------------------------------------
 
 def find_zero_crossing(func, x_guess: float, *, growth: float = 1.1, max_bracket: int = 8, f_tol: float = 1e-3,
-                       x_rtol: float = 5e-3, max_evals: int = 14, x_min: float = 0.0, revalue=None):
+                       x_rtol: float = 5e-3, max_evals: int = 14, x_min: float = 0.0, revalue=None, sweep=()):
     """Zero of a function positive below and negative above its root (damping versus speed).
 
     ``func(x) -> float`` (NaN for a failed evaluation). Bracket: from ``x_guess`` step
@@ -668,21 +706,52 @@ def find_zero_crossing(func, x_guess: float, *, growth: float = 1.1, max_bracket
     ``revalue(x, x_other) -> float`` (optional): the value at an evaluated x to interpolate with
     when the other end of the bracket is x_other (the sign of func decides the bracket; the
     flutter search interpolates the damping of the mode going unstable, which on the stable side
-    need not be the least damped one). Returns (root, evaluations [(x, f)]); raises
+    need not be the least damped one).
+    ``sweep`` (ascending x): evaluated first, in order, until func <= 0; the first such x and
+    the one before bracket the root (the lowest crossing the sweep resolves). When the first is
+    already <= 0 the bracket steps down from it; when none is, the bracket starts at ``x_guess``
+    as without a sweep. Returns (root, evaluations [(x, f)]); raises
     :class:`FlutterSearchError` (with the evaluations) if no sign change or a failed evaluation.
     """
     evals: list[tuple[float, float]] = []
+    done: dict[float, float] = {}
 
     def ev(x):
+        x = float(x)
+        if x in done:                       # a sweep speed again: not recomputed
+            return done[x]
         v = float(func(x))
-        evals.append((float(x), v))
+        evals.append((x, v))
+        done[x] = v
         if not math.isfinite(v):
             raise FlutterSearchError(f"evaluation at {x:.6g} failed", evals)
         return v
 
-    a, fa = float(x_guess), ev(x_guess)
+    lower = upper = None
+    for x in sorted(float(v) for v in sweep):
+        fx = ev(x)
+        if fx <= 0.0:
+            upper = (x, fx)
+            break
+        lower = (x, fx)
+    if upper is not None and upper[1] == 0.0:
+        return upper[0], evals
+    if upper is not None and lower is not None:
+        a, fa, b, fb = *lower, *upper
+    else:
+        x0 = upper[0] if upper is not None else float(x_guess)
+        a, fa, b, fb = _expand_bracket(ev, x0, ev(x0), growth, max_bracket, x_min, evals)
+        if fa == 0.0 or fb == 0.0:
+            return (a if fa == 0.0 else b), evals
+    return _refine(ev, a, fa, b, fb, evals, f_tol, x_rtol, max_evals, revalue)
+
+
+def _expand_bracket(ev, a, fa, growth, max_bracket, x_min, evals):
+    """Geometric bracket expansion from (a, fa) (:func:`find_zero_crossing`): (a, fa, b, fb) of
+    opposite signs, or with fa or fb == 0."""
+    x_guess = a
     if fa == 0.0:
-        return a, evals
+        return a, fa, a, fa
     up = fa > 0.0
     prev = None
     for _ in range(max_bracket):
@@ -697,8 +766,11 @@ def find_zero_crossing(func, x_guess: float, *, growth: float = 1.1, max_bracket
         lo, hi = sorted((x_guess, a))
         raise FlutterSearchError(f"no zero crossing between {lo:.6g} and {hi:.6g} after {max_bracket} steps "
                                  f"(factor {growth})", evals)
-    if fb == 0.0:
-        return b, evals
+    return a, fa, b, fb
+
+
+def _refine(ev, a, fa, b, fb, evals, f_tol, x_rtol, max_evals, revalue):
+    """Regula falsi (Illinois) on the bracket [a, b] (:func:`find_zero_crossing`)."""
     stored = dict(evals)
 
     def val(x, other):
@@ -813,7 +885,9 @@ def _tracked_root(samples, match: float = 0.25, key=lambda s: s.velocity,
     neg = [s for s in ok if s.damping_ratio <= 0.0]
     if not pos or not neg:
         raise FlutterSearchError("no pair of responses of opposite damping sign", samples)
-    a, b = min(((p, n) for p in pos for n in neg), key=lambda pn: abs(key(pn[0]) - key(pn[1])))
+    pairs = [(p, n) for p in pos for n in neg]
+    pairs = [pn for pn in pairs if key(pn[0]) < key(pn[1])] or pairs     # stable below unstable first
+    a, b = min(pairs, key=lambda pn: abs(key(pn[0]) - key(pn[1])))
     za, fa = _tracked_mode(a, b, match, ambiguity)
     w = za / (za - b.damping_ratio)
     return key(a) + w * (key(b) - key(a)), fa + w * (b.frequency_hz - fa)
@@ -855,7 +929,7 @@ def find_flutter(problem: FlutterProblem, v_guess: float, *, growth: float = 1.1
                  damping_tol: float = 1e-3, speed_rtol: float = 5e-3, max_samples: int = 14,
                  b_s: float | None = None, omega_alpha: float | None = None, b_ref: float | None = None,
                  structural_g: float | None = None, search: str = "density", altitude_m: float | None = None,
-                 log=None, replay=None, on_sample=None, progress=None) -> FlutterPoint:
+                 log=None, replay=None, on_sample=None, progress=None, sweep=()) -> FlutterPoint:
     """Flutter point of ``problem`` by :func:`find_zero_crossing` on the critical damping.
 
     ``search = "density"``: speed varied at the problem's Mach number and density (``altitude_m``,
@@ -871,6 +945,9 @@ def find_flutter(problem: FlutterProblem, v_guess: float, *, growth: float = 1.1
     b_s (m) and omega_alpha (rad/s) define fsi and freq_ratio (NaN where not given); b_ref (m,
     default half the root chord) the reduced frequency.
     Raises :class:`FlutterSearchError` (its ``samples`` hold the responses) when there is no point.
+    ``sweep`` (m/s, search density): speeds sampled first, upwards, until one is unstable; it and
+    the stable one below bracket the point, the lowest crossing the sweep resolves (a damping that
+    changes sign several times, as in a transonic dip, is not bracketed from v_guess alone).
     ``replay(v) -> DampingSample | None``: a saved response at speed v, used instead of computing it
     (resuming from a checkpoint); ``on_sample(samples)`` is called after every response.
     ``progress`` (:class:`aerotsd.progress.Progress`) shows the steps of every computed response.
@@ -879,6 +956,8 @@ def find_flutter(problem: FlutterProblem, v_guess: float, *, growth: float = 1.1
 
     if search not in ("density", "matched"):
         raise ValueError(f"search: must be 'density' or 'matched', got {search!r}")
+    if sweep and search != "density":
+        raise ValueError("sweep: speeds of a search at constant density only")
     t0 = _time.perf_counter()
     samples: list[DampingSample] = []
     M = problem.mach
@@ -892,7 +971,7 @@ def find_flutter(problem: FlutterProblem, v_guess: float, *, growth: float = 1.1
         _, v, rho = state(x)
         smp = replay(v) if replay is not None else None
         if smp is not None:
-            smp = reclassify(problem, smp)
+            smp = reidentify(problem, smp)
         if smp is None:
             f_est = next((p.frequency_hz for p in reversed(samples) if math.isfinite(p.frequency_hz)), None)
             shown = {} if progress is None else dict(progress=progress)     # (stand-ins without it in tests)
@@ -924,7 +1003,7 @@ def find_flutter(problem: FlutterProblem, v_guess: float, *, growth: float = 1.1
         x_guess = float(v_guess)
     try:
         find_zero_crossing(damping, x_guess, growth=growth, max_bracket=max_bracket, f_tol=damping_tol,
-                           x_rtol=speed_rtol, max_evals=max_samples, revalue=revalue)
+                           x_rtol=speed_rtol, max_evals=max_samples, revalue=revalue, sweep=sweep)
     except FlutterSearchError as exc:
         bad = [s for s in samples if s.error]
         msg = str(exc).replace("evaluation at", "response at") + (f": {bad[-1].error}" if bad else "")

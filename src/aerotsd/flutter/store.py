@@ -26,6 +26,7 @@ from .identify import IdentifiedMode
 from .search import DampingSample, FlutterPoint
 
 __all__ = ["write_point_group", "read_point_group", "read_flutter_h5", "checkpoint_path", "fingerprint",
+           "legacy_fingerprint", "analysis_stamp",
            "save_checkpoint", "load_checkpoint", "cached_sample"]
 
 _POINT_FLOATS = ("mach", "density", "flutter_speed_m_s", "flutter_frequency_hz", "fsi", "freq_ratio",
@@ -135,21 +136,37 @@ NOT_IN_FINGERPRINT = (("flutter", "points"), ("flutter", "mach"), ("flutter", "d
                       ("flutter", "experiment_label"), ("output",), ("steady", "restarts"))
 
 
-def fingerprint(case_yaml: str, point) -> str:
-    """sha256 of the resolved case (without :data:`NOT_IN_FINGERPRINT`), the point (Mach, density,
-    mass ratio, first speed) and the version."""
-    import yaml
+#: settings of the identification and of the search: they decide how a response is read and which
+#: speeds are sampled, not the response. A checkpoint saved with other values is resumed with its
+#: responses identified again (:data:`ANALYSIS_SETTINGS` give its analysis stamp).
+ANALYSIS_SETTINGS = tuple(("flutter", k) for k in (
+    "skip_fraction", "extra_order", "min_excitation", "channel_floor", "unloaded_damping_tol",
+    "unloaded_frequency_tol", "growth", "max_bracket", "damping_tol", "speed_rtol", "max_samples"))
 
-    from .. import __version__
+#: settings added since checkpoints were first written, left out of the stamp of those earlier files
+#: (:func:`legacy_fingerprint`)
+ADDED_SINCE_V1 = (("flutter", "extra_order"),)
 
-    d = yaml.safe_load(case_yaml)
-    for path in NOT_IN_FINGERPRINT:
+
+def _pop(d: dict, paths) -> dict:
+    for path in paths:
         node = d
         for k in path[:-1]:
             node = node.get(k, {}) if isinstance(node, dict) else {}
         if isinstance(node, dict):
             node.pop(path[-1], None)
-    case_yaml = yaml.safe_dump(d, sort_keys=True)
+    return d
+
+
+def fingerprint(case_yaml: str, point, *, _leave_out=NOT_IN_FINGERPRINT + ANALYSIS_SETTINGS) -> str:
+    """sha256 of the resolved case (without :data:`NOT_IN_FINGERPRINT` and
+    :data:`ANALYSIS_SETTINGS`: what makes the responses), the point (Mach, density, mass ratio,
+    first speed) and the version."""
+    import yaml
+
+    from .. import __version__
+
+    case_yaml = yaml.safe_dump(_pop(yaml.safe_load(case_yaml), _leave_out), sort_keys=True)
     key = json.dumps([__version__, case_yaml, float(point.mach), None if point.density is None else float(point.density),
                       None if point.mass_ratio is None else float(point.mass_ratio), float(point.velocity_guess)]
                      + ([point.search, point.altitude_m] if getattr(point, "search", "density") != "density"
@@ -157,7 +174,31 @@ def fingerprint(case_yaml: str, point) -> str:
     return hashlib.sha256(key.encode()).hexdigest()
 
 
-def save_checkpoint(path, stamp: str, samples, point: FlutterPoint | None = None) -> Path:
+def legacy_fingerprint(case_yaml: str, point) -> str:
+    """The stamp of a checkpoint written before :data:`ANALYSIS_SETTINGS` were left out (the
+    analysis settings in, the later settings :data:`ADDED_SINCE_V1` out): its responses are
+    those of the case when the rest agrees."""
+    return fingerprint(case_yaml, point, _leave_out=NOT_IN_FINGERPRINT + ADDED_SINCE_V1)
+
+
+def analysis_stamp(case_yaml: str, point=None) -> str:
+    """sha256 of the case's :data:`ANALYSIS_SETTINGS` and the point's speed sweep."""
+    import yaml
+
+    d = yaml.safe_load(case_yaml)
+    vals = []
+    for path in ANALYSIS_SETTINGS:
+        node = d
+        for k in path:
+            node = node.get(k) if isinstance(node, dict) else None
+        vals.append(node)
+    sweep = getattr(point, "sweep", None)
+    if sweep:
+        vals.append([float(v) for v in sweep])
+    return hashlib.sha256(json.dumps(vals).encode()).hexdigest()
+
+
+def save_checkpoint(path, stamp: str, samples, point: FlutterPoint | None = None, analysis: str = "") -> Path:
     """Write the responses so far (and the point when found) to ``path``, atomically (a crash
     while writing leaves the previous checkpoint)."""
     import h5py
@@ -167,6 +208,7 @@ def save_checkpoint(path, stamp: str, samples, point: FlutterPoint | None = None
     tmp = path.with_name(path.name + ".part")
     with h5py.File(tmp, "w") as f:
         f.attrs["fingerprint"] = stamp
+        f.attrs["analysis"] = analysis
         f.attrs["finished"] = point is not None
         if point is not None:
             write_point_group(f, point)
@@ -176,8 +218,13 @@ def save_checkpoint(path, stamp: str, samples, point: FlutterPoint | None = None
     return path
 
 
-def load_checkpoint(path, stamp: str) -> tuple[list[DampingSample], FlutterPoint | None, str]:
-    """(saved responses, the finished point or None, why nothing was used or "") of ``path``."""
+def load_checkpoint(path, stamp: str, analysis: str | None = None, legacy: str | None = None
+                    ) -> tuple[list[DampingSample], FlutterPoint | None, str]:
+    """(saved responses, the finished point or None, why nothing was used or a note) of ``path``.
+    ``stamp``: the responses' :func:`fingerprint` (``legacy``: also accepted, an earlier file's,
+    :func:`legacy_fingerprint`); ``analysis``: the :func:`analysis_stamp` of the settings now. A
+    finished point saved with other analysis settings (or an earlier file's) is returned
+    unfinished: its responses are identified again and its search goes on from them."""
     import h5py
 
     path = Path(path)
@@ -185,11 +232,16 @@ def load_checkpoint(path, stamp: str) -> tuple[list[DampingSample], FlutterPoint
         return [], None, "no checkpoint"
     try:
         with h5py.File(path, "r") as f:
-            if str(f.attrs.get("fingerprint", "")) != stamp:
+            saved = str(f.attrs.get("fingerprint", ""))
+            if saved != stamp and (legacy is None or saved != legacy):
                 return [], None, f"{path.name} is of another case or point (fingerprint differs): not used"
+            same = analysis is None or str(f.attrs.get("analysis", "")) == analysis
             if bool(f.attrs.get("finished", False)):
                 p = read_point_group(f)
-                return p.samples, p, ""
+                if same:
+                    return p.samples, p, ""
+                return p.samples, None, (f"{path.name}: saved with other identification or search settings: its "
+                                         "responses are identified again")
             return _read_samples(f), None, ""
     except (OSError, KeyError, ValueError, RuntimeError, TypeError) as exc:    # h5py on a damaged file
         return [], None, f"{path.name} could not be read ({exc}): not used"

@@ -115,9 +115,22 @@ class FlutterPointSpec(_Model):
     mass_ratio: float | None = Field(None, gt=0.0, description="mu (enters the flutter speed index only)")
     velocity_guess: float | None = Field(None, gt=0.0, description="start of the speed bracket, m/s (search "
                                          "density; default M a(altitude_m))")
+    sweep: list[float] | None = Field(None, description="speeds sampled first, m/s, ascending (search density): "
+                                      "the first unstable one and the stable one below bracket the point (the "
+                                      "lowest crossing they resolve); when all are stable the bracket starts at "
+                                      "velocity_guess")
+
+    @field_validator("sweep")
+    @classmethod
+    def _ascending(cls, v):
+        if v is not None and (not v or min(v) <= 0.0 or any(b <= a for a, b in zip(v, v[1:]))):
+            raise ValueError(f"must be positive speeds in ascending order; got {v}")
+        return v
 
     @model_validator(mode="after")
     def _state(self):
+        if self.sweep is not None and self.search != "density":
+            raise ValueError("sweep: only with search: density (speeds at constant density)")
         if self.search == "matched":
             if self.altitude_m is None:
                 raise ValueError("altitude_m: required for search: matched (the starting altitude, m)")
@@ -219,6 +232,9 @@ class FlutterSpec(_Model):
         return v
     skip_fraction: float = Field(0.1, ge=0.0, lt=0.9, description="start of the record left out of the "
                                  "identification (start-up transient)")
+    extra_order: int = Field(2, ge=0, le=200, description="poles beyond two per mode kept in the identification's "
+                             "matrix pencil (aerodynamic lags, transients); choose it where the critical damping no "
+                             "longer changes with it (a study: examples/tail/README.md)")
     unloaded_damping_tol: float = Field(2.5e-3, ge=0.0, lt=0.1, description="an identified mode within this of an "
                                         "in-vacuo mode's damping ratio, and within unloaded_frequency_tol of its "
                                         "frequency, is one the air does not load: not taken as critical (0: every "
