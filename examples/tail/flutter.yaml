@@ -31,11 +31,14 @@ flutter:
     - {mach: 0.50, density: 1.225, velocity_guess: 200.0}
     - {mach: 0.70, density: 1.225, velocity_guess: 200.0}
     - {mach: 0.85, density: 1.225, velocity_guess: 200.0}
-    - {mach: 0.90, density: 1.225, velocity_guess: 200.0}
-    - {mach: 0.95, density: 1.225, velocity_guess: 200.0}
+    # transonic: the damping can change sign more than once (the horizontal tail's symmetric family at
+    # M = 0.95 is unstable near 90-100 m/s, stable at 150-200 m/s), so lower speeds are swept first
+    - {mach: 0.90, density: 1.225, velocity_guess: 200.0, sweep: [100.0, 150.0]}
+    - {mach: 0.95, density: 1.225, velocity_guess: 200.0, sweep: [80.0, 100.0, 150.0]}
   steps_per_period: 12   # of the highest mode kept (antisymmetric 102.4 Hz, symmetric 82.6 Hz): dt_s = 0.81 / 1.01 ms
   periods: 6.0           # of the lowest mode kept (10.2 / 15.7 Hz): 722 / 378 steps per response; with all 29 modes 3-4 periods did not resolve the flutter mode from its neighbours 2 Hz away, 5-8 agreed (README.md)
   max_inner: 12
+  extra_order: 10        # pencil poles beyond 2 per mode: the critical damping changes by < 5e-4 from 6 to 26 here, 2 was an outlier (README.md)
   # the linear cross-check (--aero dlm, M < 1): 16 strips per root chord of span (12 per tail, 16 on the
   # fin), 12 chordwise boxes (a box edge on the rudder's hinge line at 75 % chord)
   dlm: {n_span: 16, n_chord: 12}

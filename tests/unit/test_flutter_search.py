@@ -578,6 +578,11 @@ def test_flutter_cli_resume_after_interruption(tmp_path, capsys):
         assert resumed[k] == full[k] or (math.isnan(resumed[k]) and math.isnan(full[k])), k
     rc3, log3, again = run("--resume")
     assert "not recomputed" in log3 and "critical mode" not in log3 and "steady" not in log3, log3
+    # another identification setting: the finished point is searched again on its saved responses,
+    # identified anew, and no response is computed
+    case.write_text(text.replace("max_samples: 5", "max_samples: 5, min_excitation: 0.0079"))
+    rc5, log5, _ = run("--resume")
+    assert "identified again" in log5 and "critical mode" not in log5 and "(saved response)" in log5, log5
     case.write_text(text.replace("max_iter: 200", "max_iter: 201"))
     rc4, log4, _ = run("--resume")
     assert "fingerprint differs" in log4 and log4.count("critical mode") == log.count("critical mode"), log4
