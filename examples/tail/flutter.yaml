@@ -10,15 +10,18 @@
 # symmetry), so their symmetric and antisymmetric modes do not couple: each family is searched as a
 # model of its own (the half-model practice), excited in its first horizontal-tail mode, and a
 # configuration's flutter is the lower of its two. The families by the left and right horizontal tails
-# (structure/modes.csv): 8 symmetric modes, 21 antisymmetric. Outputs: OUTDIR/<model name>/.
+# (structure/modes.csv): 8 symmetric modes, 21 antisymmetric. Outputs: OUTDIR/<model name>/, and
+# OUTDIR/comparison_configurations.csv (each configuration's first flutter over its two families).
 name: tail_flutter
 models:
-  - {name: combined_sym, case: steady_M090.yaml, modes: &sym [4, 7, 10, 13, 16, 17, 21, 24], excite_mode: 4}
-  - {name: combined_anti, case: steady_M090.yaml,
+  - {name: combined_sym, configuration: combined, case: steady_M090.yaml,
+     modes: &sym [4, 7, 10, 13, 16, 17, 21, 24], excite_mode: 4}
+  - {name: combined_anti, configuration: combined, case: steady_M090.yaml,
      modes: &anti [1, 2, 3, 5, 6, 8, 9, 11, 12, 14, 15, 18, 19, 20, 22, 23, 25, 26, 27, 28, 29], excite_mode: 3}
-  - {name: ht_only_sym, case: steady_ht_only_M090.yaml, exclude: [vfus, fin, rudder], modes: *sym, excite_mode: 4}
-  - {name: ht_only_anti, case: steady_ht_only_M090.yaml, exclude: [vfus, fin, rudder], modes: *anti,
-     excite_mode: 3}
+  - {name: ht_only_sym, configuration: ht_only, case: steady_ht_only_M090.yaml, exclude: [vfus, fin, rudder],
+     modes: *sym, excite_mode: 4}
+  - {name: ht_only_anti, configuration: ht_only, case: steady_ht_only_M090.yaml, exclude: [vfus, fin, rudder],
+     modes: *anti, excite_mode: 3}
 structure:
   source: structure/modes.h5
   parts: structure/structure.yaml     # length_scale 1.6 m per root chord from there

@@ -44,3 +44,22 @@ def test_comparison_table_and_figures(tmp_path):
     rows = list(csv.DictReader((tmp_path / "comparison.csv").open()))
     assert [r["model"] for r in rows] == ["combined", "ht_only"]
     assert float(rows[1]["keas_vs_first_pct"]) == pytest.approx(100.0 * (330.5 / 345.0 - 1.0), rel=1e-5)
+
+
+def test_configurations_take_the_first_flutter_of_their_families(tmp_path):
+    # two configurations of two symmetry families each: a configuration's flutter is the lower
+    # family's, compared with the first configuration's; the responses are overlaid by family
+    speeds = [200.0, 181.8181818]
+    cases = (("c_sym", 340.0), ("c_anti", 300.0), ("h_sym", 320.0), ("h_anti", 360.0))
+    for name, keas in cases:
+        (tmp_path / name).mkdir()
+        write_flutter_h5([_point(0.9, speeds, [-0.02, 0.01], keas / 2.0, keas)], tmp_path / name / "flutter.h5")
+    conf = {"c_sym": "combined", "c_anti": "combined", "h_sym": "ht", "h_anti": "ht"}
+    fam = {"c_sym": (4, 7), "c_anti": (1, 2), "h_sym": (4, 7), "h_anti": (1, 2)}
+    files = compare_models(tmp_path, list(conf), configurations=conf, families=fam)
+    assert {f.name for f in files} >= {"comparison_configurations.csv", "responses_M0.900_c_sym.png",
+                                       "responses_M0.900_c_anti.png"}
+    rows = list(csv.DictReader((tmp_path / "comparison_configurations.csv").open()))
+    assert [(r["configuration"], r["first_model"], float(r["keas"])) for r in rows] == [
+        ("combined", "c_anti", 300.0), ("ht", "h_sym", 320.0)]
+    assert float(rows[1]["keas_vs_first_pct"]) == pytest.approx(100.0 * (320.0 / 300.0 - 1.0), rel=1e-5)

@@ -430,7 +430,9 @@ def run_flutter_case(case, base_dir, outdir, *, mach: list[float] | None = None,
     if case.models is not None:
         from .compare import compare_models
 
-        files = compare_models(outdir, [m.name for m in case.models], title=case.output.title or case.name)
+        files = compare_models(outdir, [m.name for m in case.models], title=case.output.title or case.name,
+                               configurations={m.name: m.configuration or m.name for m in case.models},
+                               families={m.name: tuple(m.modes) if m.modes is not None else None for m in case.models})
         if verbose:
             print("wrote " + ", ".join(str(f) for f in files), flush=True)
     return out

@@ -8,11 +8,16 @@ Reads each model's ``flutter.h5`` (TSD) or ``flutter_boundary.csv`` (either meth
   frequency and critical mode, and per Mach the difference of each model's KEAS from the first
   model's (percent);
 * ``comparison.png``: flutter KEAS and frequency against Mach number, one line per model;
+* ``comparison_configurations.csv`` (models given a configuration, e.g. the symmetric and the
+  antisymmetric family of one tail): per Mach number and configuration the first flutter over its
+  models (which one, KEAS, frequency, critical mode), and its KEAS against the first
+  configuration's (percent);
 * ``responses_M0.900.png`` (TSD results): the first generalised coordinates of every model at one
   common speed, overlaid as the seed's Fig. 18. The common speed is one every model's search
   sampled (the searches start from the same guess and step by the same factor, so their bracket
   speeds coincide), the one nearest the first model's flutter speed; the title gives it in KEAS
-  and each model's damping there.
+  and each model's damping there. Models of different modes (families) are overlaid by family:
+  ``responses_M0.900_<first model of the family>.png``.
 """
 
 from __future__ import annotations
@@ -62,11 +67,14 @@ def common_speed(points) -> float | None:
     return min(shared, key=lambda v: abs(v - ref))
 
 
-def compare_models(outdir, series, *, title: str | None = None, n_coordinates: int = 3) -> list[Path]:
+def compare_models(outdir, series, *, title: str | None = None, n_coordinates: int = 3, configurations=None,
+                   families=None) -> list[Path]:
     """Comparison outputs of the module doc in ``outdir``. ``series``: model names (folders
     ``outdir/<name>``), or a mapping label -> list of result folders whose points are merged
     (a later folder's point replaces an earlier one at the same Mach number; e.g. the transonic and
-    the subsonic runs of one model). The first series is the reference. Returns the files written."""
+    the subsonic runs of one model). The first series is the reference. ``configurations``
+    (label -> configuration name) adds the per-configuration table; ``families`` (label -> the
+    modes kept, or None) overlays the responses by family. Returns the files written."""
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
     if not isinstance(series, dict):
@@ -101,6 +109,8 @@ def compare_models(outdir, series, *, title: str | None = None, n_coordinates: i
         for r in rows:
             w.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in r.items()})
     written.append(path)
+    if configurations and len(set(configurations.values())) < len(models):
+        written.append(_configuration_table(outdir / "comparison_configurations.csv", rows, configurations))
 
     from ..plotting.flutter import finish_mach_plot, plt    # (the Agg backend)
 
@@ -115,34 +125,73 @@ def compare_models(outdir, series, *, title: str | None = None, n_coordinates: i
 
     if not all(tsd for _, tsd in data.values()):
         return written
-    from ..atmosphere import KNOT, equivalent_airspeed
-
+    groups: dict = {}
+    for m in models:
+        groups.setdefault((families or {}).get(m), []).append(m)
     for M in machs:
-        pts = [data[m][0].get(M) for m in models]
-        if any(p is None for p in pts):
-            continue
-        v = common_speed(pts)
-        if v is None:
-            continue
-        smp = [min((s for s in p.samples if not s.error), key=lambda s: abs(s.velocity - v)) for p in pts]
-        nq = min(n_coordinates, smp[0].history.arrays()["q"].shape[1])
-        fig, axes = plt.subplots(nq, 1, figsize=(7, 1.9 * nq + 1), sharex=True, squeeze=False)
-        for k, (m, s) in enumerate(zip(models, smp)):
-            a = s.history.arrays()
-            for r in range(nq):
-                axes[r, 0].plot(a["t"], a["q"][:, r], color=f"C{k}", lw=1.2 if k == 0 else 1.0,
-                                ls="-" if k == 0 else "-.", label=f"{m} (damping {s.damping_ratio:+.4f})")
-                axes[r, 0].set_ylabel(f"q{r + 1}")
-        axes[-1, 0].set_xlabel("time (s)")
-        for ax in axes[:, 0]:
-            ax.grid(alpha=0.3)
-        axes[0, 0].legend(fontsize=8)
-        keas = float(equivalent_airspeed(v, smp[0].density)) / KNOT
-        axes[0, 0].set_title(f"M = {M:.2f}, V = {v:.1f} m/s ({keas:.1f} KEAS): generalised coordinates",
-                             fontsize=10)
-        fig.tight_layout()
-        p = outdir / f"responses_M{M:.3f}.png"
-        fig.savefig(p, dpi=120)
-        plt.close(fig)
-        written.append(p)
+        for fam, members in groups.items():
+            written += _overlay(outdir, data, members, M, n_coordinates,
+                                "" if len(groups) == 1 else f"_{members[0]}")
     return written
+
+
+def _configuration_table(path: Path, rows, configurations) -> Path:
+    """Per Mach number and configuration, the first flutter over the configuration's models."""
+    out = []
+    for M in sorted({r["mach"] for r in rows}):
+        firsts = []
+        for conf in dict.fromkeys(configurations.values()):
+            rs = [r for r in rows if r["mach"] == M and configurations.get(r["model"]) == conf]
+            ok = [r for r in rs if math.isfinite(r["keas"])]
+            first = min(ok, key=lambda r: r["keas"]) if ok else None
+            missing = [r["model"] for r in rs if not math.isfinite(r["keas"])]
+            firsts.append(dict(mach=M, configuration=conf, first_model=first["model"] if first else "",
+                               keas=first["keas"] if first else math.nan,
+                               flutter_speed_m_s=first["flutter_speed_m_s"] if first else math.nan,
+                               flutter_frequency_hz=first["flutter_frequency_hz"] if first else math.nan,
+                               critical_mode=first["critical_mode"] if first else math.nan,
+                               models_without_point=" ".join(missing)))
+        ref = firsts[0]["keas"]
+        for f in firsts:
+            f["keas_vs_first_pct"] = 100.0 * (f["keas"] / ref - 1.0) if math.isfinite(ref) else math.nan
+        out += firsts
+    with path.open("w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(out[0]))
+        w.writeheader()
+        for r in out:
+            w.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in r.items()})
+    return path
+
+
+def _overlay(outdir: Path, data, models, M, n_coordinates: int, suffix: str) -> list[Path]:
+    """responses_M<M><suffix>.png of ``models`` at their common speed (none if they share none)."""
+    from ..atmosphere import KNOT, equivalent_airspeed
+    from ..plotting.flutter import plt
+
+    pts = [data[m][0].get(M) for m in models]
+    if len(models) < 2 or any(p is None for p in pts):
+        return []
+    v = common_speed(pts)
+    if v is None:
+        return []
+    smp = [min((s for s in p.samples if not s.error), key=lambda s: abs(s.velocity - v)) for p in pts]
+    nq = min(n_coordinates, smp[0].history.arrays()["q"].shape[1])
+    fig, axes = plt.subplots(nq, 1, figsize=(7, 1.9 * nq + 1), sharex=True, squeeze=False)
+    for k, (m, s) in enumerate(zip(models, smp)):
+        a = s.history.arrays()
+        for r in range(nq):
+            axes[r, 0].plot(a["t"], a["q"][:, r], color=f"C{k}", lw=1.2 if k == 0 else 1.0,
+                            ls="-" if k == 0 else "-.", label=f"{m} (damping {s.damping_ratio:+.4f})")
+            axes[r, 0].set_ylabel(f"q{r + 1}")
+    axes[-1, 0].set_xlabel("time (s)")
+    for ax in axes[:, 0]:
+        ax.grid(alpha=0.3)
+    axes[0, 0].legend(fontsize=8)
+    keas = float(equivalent_airspeed(v, smp[0].density)) / KNOT
+    axes[0, 0].set_title(f"M = {M:.2f}, V = {v:.1f} m/s ({keas:.1f} KEAS): generalised coordinates",
+                         fontsize=10)
+    fig.tight_layout()
+    p = outdir / f"responses_M{M:.3f}{suffix}.png"
+    fig.savefig(p, dpi=120)
+    plt.close(fig)
+    return [p]

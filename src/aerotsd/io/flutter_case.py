@@ -298,6 +298,9 @@ class ModelSpec(_Model):
                                                       "one symmetry family of a mirror-symmetric configuration")
     excite_mode: PositiveInt | list[PositiveInt] | None = Field(
         None, description="mode (or modes) given the initial velocity (replaces flutter.excite_mode)")
+    configuration: str | None = Field(None, description="the configuration this model is one symmetry family of "
+                                      "(default: its name): OUTDIR/comparison_configurations.csv gives each "
+                                      "configuration's first flutter over its models")
 
     @field_validator("name")
     @classmethod
