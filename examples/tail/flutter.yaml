@@ -41,6 +41,10 @@ flutter:
   steps_per_period: 12   # of the highest mode kept (antisymmetric 102.4 Hz, symmetric 82.6 Hz): dt_s = 0.81 / 1.01 ms
   periods: 6.0           # of the lowest mode kept (10.2 / 15.7 Hz): 722 / 378 steps per response; with all 29 modes 3-4 periods did not resolve the flutter mode from its neighbours 2 Hz away, 5-8 agreed (README.md)
   max_inner: 12
+  # a mode more than 5e-4 below its in-vacuo damping is growing, not unloaded: at M = 0.95 the
+  # symmetric 55 Hz mode grows at -0.0023 with 17 % of the record; the other modes passed over below
+  # their in-vacuo damping were at most 0.0012 below it and held under 1 % of the record (weak anyway)
+  unloaded_growth_tol: 5.0e-4
   extra_order: 10        # pencil poles beyond 2 per mode: the critical damping changes by < 5e-4 from 6 to 26 here, 2 was an outlier (README.md)
   # the linear cross-check (--aero dlm, M < 1): 16 strips per root chord of span (12 per tail, 16 on the
   # fin), 12 chordwise boxes (a box edge on the rudder's hinge line at 75 % chord)

@@ -388,6 +388,11 @@ def test_split_unloaded_within_tolerance_of_an_in_vacuo_mode():
     assert [m.frequency_hz for m in loaded] == [22.2852, 22.42, 24.2]
     assert split_unloaded(modes, f0, z0, 2.5e-3, 2.5e-3)[1] == unloaded[:2]     # the 63.55 Hz one needs 5e-3
     assert split_unloaded(modes, f0, z0, 0.0, 5e-3) == (modes, ())
+    # a well-excited mode growing at -2.3e-3, 0.4 % below its 55.17 Hz (a one-mode instability of a
+    # transonic tail): within the symmetric tolerance, kept with a growth tolerance of 5e-4
+    grow = (_mode(54.95, -2.3e-3), _mode(63.55, -3e-4))
+    assert split_unloaded(grow, [55.1663, 63.3472], 0.0, 2.5e-3, 5e-3)[0] == ()
+    assert split_unloaded(grow, [55.1663, 63.3472], 0.0, 2.5e-3, 5e-3, 5e-4) == (grow[:1], grow[1:])
 
 
 @pytest.mark.parametrize("zeta_u", [-2e-4, 1e-4])
@@ -896,7 +901,8 @@ def test_analysis_settings_leave_the_responses_fingerprint_alone():
         return fingerprint(t, pt), analysis_stamp(t, pt), legacy_fingerprint(t, pt)
 
     ref = stamps()
-    for k, v in (("min_excitation", 0.01), ("extra_order", 10), ("growth", 1.2), ("max_samples", 20)):
+    for k, v in (("min_excitation", 0.01), ("extra_order", 10), ("growth", 1.2), ("max_samples", 20),
+                 ("unloaded_growth_tol", 5e-4)):
         got = stamps(**{k: v})
         assert got[0] == ref[0] and got[1] != ref[1], k          # same responses, read differently
     assert stamps(extra_order=10)[2] == ref[2]                   # added since: not in an earlier file's stamp

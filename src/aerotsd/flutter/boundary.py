@@ -133,6 +133,7 @@ def response_settings(f, mach: float, kept=None) -> ResponseSettings:
                             excite_mode=excited_positions(kept, f.excite_mode), skip_fraction=f.skip_fraction, extra_order=f.extra_order,
                             unloaded_damping_tol=f.unloaded_damping_tol,
                             unloaded_frequency_tol=f.unloaded_frequency_tol,
+                            unloaded_growth_tol=f.unloaded_growth_tol,
                             min_excitation=f.min_excitation, channel_floor=f.channel_floor,
                             pseudo_levels=f.pseudo_levels, s_top=f.s_top)
 

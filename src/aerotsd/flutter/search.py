@@ -286,23 +286,28 @@ def identify_coupled_modes(q: np.ndarray, dt_s: float, *, order: int, skip_fract
 
 
 def split_unloaded(modes, frequencies_hz, damping_ratios, damping_tol: float,
-                   frequency_tol: float) -> tuple[tuple, tuple]:
+                   frequency_tol: float, growth_tol: float | None = None) -> tuple[tuple, tuple]:
     """(loaded, unloaded) identified modes: a mode is unloaded when some in-vacuo mode r has
-    |zeta - zeta_r| <= damping_tol and |f / f_r - 1| <= frequency_tol,
+    -growth_tol <= zeta - zeta_r <= damping_tol (``growth_tol`` None: damping_tol) and
+    |f / f_r - 1| <= frequency_tol,
     i.e. the air has moved neither its damping nor its frequency by more. Such a mode (one the air
     barely touches: a fin mode of a model whose fin carries no air loads, an in-plane mode) sits
     near its structural damping at every speed; as the least damped mode it would make the search
     cross zero on noise. The doublet-lattice k method passes over the same branches (``g_hump`` =
     2 ``damping_tol``: g = 2 zeta). A flutter mode at its crossing (zeta near zero) is passed over
     only if its frequency is also within ``frequency_tol`` of an in-vacuo one, which coalescence
-    flutter shifts by much more; then the root still follows it (:func:`_tracked_mode`)."""
+    flutter shifts by much more; then the root still follows it (:func:`_tracked_mode`). A
+    smaller ``growth_tol`` keeps a clearly growing mode: negative aerodynamic damping near an
+    in-vacuo frequency (a one-mode instability) is the air's, not noise."""
     if damping_tol <= 0.0 or frequency_tol <= 0.0 or not len(modes):
         return tuple(modes), ()
+    growth_tol = damping_tol if growth_tol is None else growth_tol
     f0 = np.asarray(frequencies_hz, float)
     z0 = np.broadcast_to(np.asarray(damping_ratios, float), f0.shape)
     loaded, unloaded = [], []
     for m in modes:
-        near = (np.abs(m.frequency_hz / f0 - 1.0) <= frequency_tol) & (np.abs(m.damping_ratio - z0) <= damping_tol)
+        dz = m.damping_ratio - z0
+        near = (np.abs(m.frequency_hz / f0 - 1.0) <= frequency_tol) & (dz <= damping_tol) & (dz >= -growth_tol)
         (unloaded if near.any() else loaded).append(m)
     return tuple(loaded), tuple(unloaded)
 
@@ -350,6 +355,7 @@ class ResponseSettings:
     min_amplitude: float = 0.02
     unloaded_damping_tol: float = 2.5e-3
     unloaded_frequency_tol: float = 5e-3
+    unloaded_growth_tol: float | None = None
     min_excitation: float = 8e-3
     channel_floor: float = 1e-6
     pseudo_levels: int | None = None
@@ -627,7 +633,7 @@ def _split(problem, modes) -> tuple[tuple, tuple]:
     z_vac = getattr(problem.model, "damping_ratios", None)
     excited, weak = split_weak(modes, s.min_excitation)
     loaded, unloaded = split_unloaded(excited, f, np.zeros_like(f) if z_vac is None else z_vac,
-                                      s.unloaded_damping_tol, s.unloaded_frequency_tol)
+                                      s.unloaded_damping_tol, s.unloaded_frequency_tol, s.unloaded_growth_tol)
     passed = tuple(sorted(unloaded + weak, key=lambda m: m.frequency_hz))
     return (loaded, passed) if loaded else (tuple(modes), ())
 

@@ -141,11 +141,11 @@ NOT_IN_FINGERPRINT = (("flutter", "points"), ("flutter", "mach"), ("flutter", "d
 #: responses identified again (:data:`ANALYSIS_SETTINGS` give its analysis stamp).
 ANALYSIS_SETTINGS = tuple(("flutter", k) for k in (
     "skip_fraction", "extra_order", "min_excitation", "channel_floor", "unloaded_damping_tol",
-    "unloaded_frequency_tol", "growth", "max_bracket", "damping_tol", "speed_rtol", "max_samples"))
+    "unloaded_frequency_tol", "unloaded_growth_tol", "growth", "max_bracket", "damping_tol", "speed_rtol", "max_samples"))
 
 #: settings added since checkpoints were first written, left out of the stamp of those earlier files
 #: (:func:`legacy_fingerprint`)
-ADDED_SINCE_V1 = (("flutter", "extra_order"),)
+ADDED_SINCE_V1 = (("flutter", "extra_order"), ("flutter", "unloaded_growth_tol"))
 
 
 def _pop(d: dict, paths) -> dict:

@@ -240,6 +240,9 @@ class FlutterSpec(_Model):
                                         "frequency, is one the air does not load: not taken as critical (0: every "
                                         "mode is); the lattice's g_hump is twice it")
     unloaded_frequency_tol: float = Field(5e-3, ge=0.0, lt=0.1, description="... and this in relative frequency")
+    unloaded_growth_tol: float | None = Field(None, ge=0.0, lt=0.1, description="... and at most this below the "
+                                              "in-vacuo damping (default: unloaded_damping_tol): a mode growing "
+                                              "faster is the air's (negative aerodynamic damping), never passed over")
     min_excitation: float = Field(8e-3, ge=0.0, lt=0.5, description="an identified mode whose share of the "
                                   "response (its envelope over the record's, in modal energy units) is below this "
                                   "is too weakly excited to judge: not taken as critical (0: every mode is)")
