@@ -39,6 +39,13 @@ def _coarse_cases(tmp_path, model_file):
     d = yaml.safe_load((TAIL / "flutter.yaml").read_text())
     d["structure"].update(source=str(model_file), parts=str(TAIL / "structure" / "structure.yaml"))
     d["flutter"].update(steps_per_period=8, periods=1.0, max_inner=2, excite_mode=2)
+    # one model per configuration, all modes of the rigid-mode file (the case's families are the
+    # MYSTRAN modes')
+    firsts = {}
+    for m in d["models"]:
+        firsts.setdefault(m["configuration"], {k: v for k, v in m.items() if k not in ("modes", "excite_mode",
+                                                                                       "configuration")})
+    d["models"] = [dict(m, name=conf) for conf, m in firsts.items()]
     (tmp_path / "flutter.yaml").write_text(yaml.safe_dump(d))
     return tmp_path / "flutter.yaml"
 
@@ -162,15 +169,17 @@ def test_tail_flutter_case_errors_name_the_field(tmp_path):
     d["structure"]["source"] = str(tmp_path / "modes.h5")
     (tmp_path / "modes.h5").write_bytes(b"")
     d["structure"]["parts"] = str(TAIL / "structure" / "structure.yaml")
-    d["models"][1]["case"] = "missing.yaml"
-    d["models"][0]["case"] = str(TAIL / "steady_M090.yaml")
+    i = next(k for k, m in enumerate(d["models"]) if m["case"] == "steady_ht_only_M090.yaml")
+    for m in d["models"]:
+        m["case"] = str(TAIL / m["case"])
+    d["models"][i]["case"] = "missing.yaml"
 
     def load(dd):
         (tmp_path / "f.yaml").write_text(yaml.safe_dump(dd))
         return load_flutter_case(tmp_path / "f.yaml")
-    with pytest.raises(CaseError, match="models.ht_only.case: file not found"):
+    with pytest.raises(CaseError, match=f"models.{d['models'][i]['name']}.case: file not found"):
         load(d)
-    d["models"][1]["case"] = str(TAIL / "steady_ht_only_M090.yaml")
+    d["models"][i]["case"] = str(TAIL / "steady_ht_only_M090.yaml")
     load(d)
     with pytest.raises(CaseError, match="models: needs distinct model names"):
         load({**d, "models": [d["models"][0], d["models"][0]]})
@@ -217,3 +226,25 @@ def test_tail_doublet_lattice_cross_check_runs_both_models(tmp_path):
     rc = main(["flutter", str(path), "-o", str(tmp_path / "one"), "--aero", "dlm", "--mach", "0.5", "-q",
                "--models", "ht_only"])
     assert rc in (0, 3) and not (tmp_path / "one" / "combined").exists() and (tmp_path / "one" / "ht_only").is_dir()
+
+
+def test_tail_families_are_the_structures_symmetry_classes():
+    """The case's models: per configuration one model of the symmetric and one of the
+    antisymmetric modes of structure/modes.csv (the classification by the left and right
+    horizontal tails), together every mode once, each excited in a mode of its own family."""
+    import csv
+
+    from aerotsd.io.flutter_case import FlutterCase
+
+    d = yaml.safe_load((TAIL / "flutter.yaml").read_text())
+    case = FlutterCase.model_validate(d)
+    kind = {int(r["mode"]): r["symmetry"] for r in csv.DictReader((TAIL / "structure" / "modes.csv").open())}
+    by_conf = {}
+    for m in case.models:
+        fam = {kind[k] for k in m.modes}
+        assert len(fam) == 1 and kind[m.excite_mode] in fam, m.name
+        by_conf.setdefault(m.configuration, []).append((fam.pop(), sorted(m.modes)))
+    assert set(by_conf) == {"combined", "ht_only"}
+    for conf, fams in by_conf.items():
+        assert sorted(f for f, _ in fams) == ["antisymmetric", "symmetric"], conf
+        assert sorted(k for _, ms in fams for k in ms) == sorted(kind), conf
