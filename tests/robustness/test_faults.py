@@ -245,12 +245,12 @@ from aerotsd.flutter.store import save_checkpoint
 calls = []
 
 
-def filling(path, stamp, samples, point=None, analysis=""):
+def filling(path, stamp, samples, point=None, analysis="", spare=()):
     calls.append(len(samples))
     if len(calls) > 2:
         Path(str(path) + ".part").write_bytes(b"\\0" * 10)        # a partial write, as a full disk leaves
         raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC), str(path) + ".part")
-    return save_checkpoint(path, stamp, samples, point, analysis)
+    return save_checkpoint(path, stamp, samples, point, analysis, spare)
 
 
 B.save_checkpoint = filling

@@ -926,6 +926,18 @@ def test_finished_checkpoint_with_other_analysis_is_searched_again(tmp_path):
     assert done is None and len(samples) == 1 and "identified again" in why
     assert load_checkpoint(ck, "old", "one", legacy="abc")[1] is not None
     assert load_checkpoint(ck, "xyz", "one")[0] == []
+    # a resumed search that took another path keeps the responses it did not ask for as spares:
+    # they are offered to the next resume, not part of the point
+    from aerotsd.flutter.store import unused_samples
+
+    other = _sample(250.0, 0.02, 12.9)
+    assert unused_samples([s, other], [s]) == [other]
+    ck = save_checkpoint(tmp_path / "M0.960.h5", "abc", [s], pt, analysis="one", spare=[other])
+    samples, done, _ = load_checkpoint(ck, "abc", "one")
+    assert [x.velocity for x in done.samples] == [300.0]
+    assert [x.velocity for x in load_checkpoint(ck, "abc", "two")[0]] == [300.0, 250.0]
+    save_checkpoint(ck, "abc", [s], None, spare=[other])
+    assert [x.velocity for x in load_checkpoint(ck, "abc")[0]] == [300.0, 250.0]
 
 
 def test_replayed_response_is_identified_again_from_its_record():

@@ -34,7 +34,7 @@ import numpy as np
 
 from .search import FlutterPoint, FlutterProblem, ResponseSettings, find_flutter, inner_note
 from .store import (analysis_stamp, cached_sample, checkpoint_path, fingerprint, legacy_fingerprint, load_checkpoint,
-                    save_checkpoint, write_point_group)
+                    save_checkpoint, unused_samples, write_point_group)
 
 __all__ = ["CSV_COLUMNS", "load_structure", "check_time_steps", "response_settings", "solve_point", "run_flutter_case", "write_boundary_csv", "write_samples_csv",
            "write_flutter_h5", "read_boundary_csv"]
@@ -177,7 +177,8 @@ def solve_point(case, base_dir, point, model, *, threads: int | None = None, ver
             if log and why and why != "no checkpoint":
                 log(f"M {point.mach:.3f}: {why}")
     replay = (lambda v: cached_sample(saved, v)) if saved else None
-    on_sample = (lambda smp: save_checkpoint(checkpoint, stamp, smp, analysis=analysis)) if checkpoint is not None else None
+    on_sample = (lambda smp: save_checkpoint(checkpoint, stamp, smp, analysis=analysis,
+                                             spare=unused_samples(saved, smp))) if checkpoint is not None else None
     try:
         rho = point.density
         if rho is None:                       # matched search: start at the ISA density of its altitude
@@ -219,7 +220,7 @@ def solve_point(case, base_dir, point, model, *, threads: int | None = None, ver
     if log and note:
         log(f"M {point.mach:.3f}: note: {note}")
     if checkpoint is not None:
-        save_checkpoint(checkpoint, stamp, fp.samples, fp, analysis)
+        save_checkpoint(checkpoint, stamp, fp.samples, fp, analysis, spare=unused_samples(saved, fp.samples))
     if log and fp.status == "ok":
         log(f"M {point.mach:.3f}: {point_summary(fp)} ({len(fp.samples)} responses, {fp.wall_time_s:.0f} s)")
     return fp

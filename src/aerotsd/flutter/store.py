@@ -26,7 +26,7 @@ from .identify import IdentifiedMode
 from .search import DampingSample, FlutterPoint
 
 __all__ = ["write_point_group", "read_point_group", "read_flutter_h5", "checkpoint_path", "fingerprint",
-           "legacy_fingerprint", "analysis_stamp",
+           "legacy_fingerprint", "analysis_stamp", "unused_samples",
            "save_checkpoint", "load_checkpoint", "cached_sample"]
 
 _POINT_FLOATS = ("mach", "density", "flutter_speed_m_s", "flutter_frequency_hz", "fsi", "freq_ratio",
@@ -198,9 +198,12 @@ def analysis_stamp(case_yaml: str, point=None) -> str:
     return hashlib.sha256(json.dumps(vals).encode()).hexdigest()
 
 
-def save_checkpoint(path, stamp: str, samples, point: FlutterPoint | None = None, analysis: str = "") -> Path:
+def save_checkpoint(path, stamp: str, samples, point: FlutterPoint | None = None, analysis: str = "",
+                    spare=()) -> Path:
     """Write the responses so far (and the point when found) to ``path``, atomically (a crash
-    while writing leaves the previous checkpoint)."""
+    while writing leaves the previous checkpoint). ``spare``: saved responses the search has not
+    asked for (a resumed search with other settings may take another path): kept in the file's
+    ``spare`` group for a later resume, not part of the point."""
     import h5py
 
     path = Path(path)
@@ -214,6 +217,8 @@ def save_checkpoint(path, stamp: str, samples, point: FlutterPoint | None = None
             write_point_group(f, point)
         else:
             _write_samples(f, samples)
+        if len(spare):
+            _write_samples(f.create_group("spare"), spare)
     os.replace(tmp, path)
     return path
 
@@ -236,15 +241,21 @@ def load_checkpoint(path, stamp: str, analysis: str | None = None, legacy: str |
             if saved != stamp and (legacy is None or saved != legacy):
                 return [], None, f"{path.name} is of another case or point (fingerprint differs): not used"
             same = analysis is None or str(f.attrs.get("analysis", "")) == analysis
+            spare = _read_samples(f["spare"]) if "spare" in f else []
             if bool(f.attrs.get("finished", False)):
                 p = read_point_group(f)
                 if same:
                     return p.samples, p, ""
-                return p.samples, None, (f"{path.name}: saved with other identification or search settings: its "
-                                         "responses are identified again")
-            return _read_samples(f), None, ""
+                return p.samples + spare, None, (f"{path.name}: saved with other identification or search "
+                                                 "settings: its responses are identified again")
+            return _read_samples(f) + spare, None, ""
     except (OSError, KeyError, ValueError, RuntimeError, TypeError) as exc:    # h5py on a damaged file
         return [], None, f"{path.name} could not be read ({exc}): not used"
+
+
+def unused_samples(saved, samples, rtol: float = 1e-12) -> list[DampingSample]:
+    """The saved responses at speeds none of ``samples`` has (a checkpoint's ``spare``)."""
+    return [s for s in saved if cached_sample(samples, s.velocity, rtol) is None]
 
 
 def cached_sample(samples, velocity: float, rtol: float = 1e-12) -> DampingSample | None:
