@@ -467,6 +467,16 @@ def test_tracking_prefers_a_kept_mode_to_a_passed_over_one():
     assert _tracked_root([s1b, s2])[0] == pytest.approx(181.82 + 18.18 * 0.002 / 0.0074, rel=1e-10)
 
 
+def test_tracking_takes_the_less_damped_of_modes_within_8_percent():
+    # the combined tail's antisymmetric family at M = 0.90: unstable at 150 m/s on 21.75 Hz
+    # (-0.0098); at 135.66 m/s a 21.11 Hz pole at +0.172 lies 3 % nearer than the 20.25 Hz mode at
+    # +0.0058. Interpolating the heavily damped one put every new speed within 0.5 % of 150 m/s
+    s1 = DampingSample(135.66, 0.0058, 20.25, modes=(_mode(15.17, 0.326), _mode(20.25, 0.0058), _mode(21.11, 0.172)))
+    s2 = DampingSample(150.0, -0.0098, 21.75, modes=(_mode(21.75, -0.0098),))
+    assert _tracked_root([s1, s2])[0] == pytest.approx(135.66 + 14.34 * 0.0058 / 0.0156, rel=1e-10)
+    assert _tracked_root([s1, s2], ambiguity=0.02)[0] == pytest.approx(135.66 + 14.34 * 0.172 / 0.1818, rel=1e-10)
+
+
 # ---- results files and checkpoints ------------------------------------------------------------
 
 def _sample(v, z, f, n=5, **kw):

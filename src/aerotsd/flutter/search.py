@@ -847,7 +847,7 @@ def _interpolated_root(evals, values=None):
 
 
 def _tracked_mode(stable: DampingSample, unstable: DampingSample, match: float = 0.25,
-                  ambiguity: float = 0.02):
+                  ambiguity: float = 0.08):
     """(damping, frequency) in ``stable`` of the mode nearest in frequency (within ``match``,
     relative) to the critical mode of ``unstable``: among its kept modes, or, if none is that near,
     among those passed over (the unstable mode may have been passed over when stable); its
@@ -859,7 +859,8 @@ def _tracked_mode(stable: DampingSample, unstable: DampingSample, match: float =
     modes about to coalesce are, cannot be told apart by frequency: the least damped of them is
     taken (the one going unstable, or the conservative choice: the root comes out nearer the
     stable sample). The nearer in frequency can be the branch moving away, whose larger damping
-    keeps the regula falsi on one side of the root."""
+    keeps the regula falsi on one side of the root: a mode 3 % nearer at damping 0.17 against
+    the 0.006 of the one going unstable held a search to steps of 0.5 % from its unstable end."""
     fu = unstable.frequency_hz
 
     def _near(modes):
@@ -878,7 +879,7 @@ def _tracked_damping(stable: DampingSample, unstable: DampingSample) -> float:
 
 
 def _tracked_root(samples, match: float = 0.25, key=lambda s: s.velocity,
-                  ambiguity: float = 0.02) -> tuple[float, float]:
+                  ambiguity: float = 0.08) -> tuple[float, float]:
     """Flutter speed (``key``: the search variable) and frequency between the closest stable /
     unstable pair of samples.
 
