@@ -102,13 +102,7 @@ def compare_models(outdir, series, *, title: str | None = None, n_coordinates: i
             row["keas_vs_first_pct"] = 100.0 * (row["keas"] / ref - 1.0) if math.isfinite(ref) else math.nan
             rows.append(row)
     written = []
-    path = outdir / "comparison.csv"
-    with path.open("w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=list(rows[0]) if rows else ["mach", "model"])
-        w.writeheader()
-        for r in rows:
-            w.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in r.items()})
-    written.append(path)
+    written.append(_write_rows(outdir / "comparison.csv", rows, ["mach", "model"]))
     if configurations and len(set(configurations.values())) < len(models):
         written.append(_configuration_table(outdir / "comparison_configurations.csv", rows, configurations))
 
@@ -155,10 +149,15 @@ def _configuration_table(path: Path, rows, configurations) -> Path:
         for f in firsts:
             f["keas_vs_first_pct"] = 100.0 * (f["keas"] / ref - 1.0) if math.isfinite(ref) else math.nan
         out += firsts
+    return _write_rows(path, out, ["mach", "configuration"])
+
+
+def _write_rows(path: Path, rows, empty_header) -> Path:
+    """CSV of dict rows, floats to 6 significant digits (``empty_header`` when there are none)."""
     with path.open("w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=list(out[0]))
+        w = csv.DictWriter(fh, fieldnames=list(rows[0]) if rows else empty_header)
         w.writeheader()
-        for r in out:
+        for r in rows:
             w.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in r.items()})
     return path
 

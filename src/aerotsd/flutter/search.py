@@ -859,8 +859,8 @@ def _tracked_mode(stable: DampingSample, unstable: DampingSample, match: float =
     modes about to coalesce are, cannot be told apart by frequency: the least damped of them is
     taken (the one going unstable, or the conservative choice: the root comes out nearer the
     stable sample). The nearer in frequency can be the branch moving away, whose larger damping
-    keeps the regula falsi on one side of the root: a mode 3 % nearer at damping 0.17 against
-    the 0.006 of the one going unstable held a search to steps of 0.5 % from its unstable end."""
+    keeps the regula falsi on one side of the root (a heavily damped pole a little nearer than the
+    mode going unstable holds the search to small steps from its unstable end)."""
     fu = unstable.frequency_hz
 
     def _near(modes):

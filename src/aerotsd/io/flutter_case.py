@@ -234,7 +234,7 @@ class FlutterSpec(_Model):
                                  "identification (start-up transient)")
     extra_order: int = Field(2, ge=0, le=200, description="poles beyond two per mode kept in the identification's "
                              "matrix pencil (aerodynamic lags, transients); choose it where the critical damping no "
-                             "longer changes with it (a study: examples/tail/README.md)")
+                             "longer changes with it")
     unloaded_damping_tol: float = Field(2.5e-3, ge=0.0, lt=0.1, description="an identified mode within this of an "
                                         "in-vacuo mode's damping ratio, and within unloaded_frequency_tol of its "
                                         "frequency, is one the air does not load: not taken as critical (0: every "
