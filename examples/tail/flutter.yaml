@@ -33,9 +33,10 @@ flutter:
   points:
     - {mach: 0.50, density: 1.225, velocity_guess: 200.0}
     - {mach: 0.70, density: 1.225, velocity_guess: 200.0}
-    - {mach: 0.85, density: 1.225, velocity_guess: 200.0}
     # transonic: the damping can change sign more than once (the horizontal tail's symmetric family at
     # M = 0.95 is unstable near 90-100 m/s, stable at 150-200 m/s), so lower speeds are swept first
+    # (at M = 0.85 below the combined model's 142.6-193.2 m/s of M = 0.90 and 0.7)
+    - {mach: 0.85, density: 1.225, velocity_guess: 200.0, sweep: [120.0, 160.0]}
     - {mach: 0.90, density: 1.225, velocity_guess: 200.0, sweep: [100.0, 150.0]}
     - {mach: 0.95, density: 1.225, velocity_guess: 200.0, sweep: [80.0, 100.0, 150.0]}
   steps_per_period: 12   # of the highest mode kept (antisymmetric 102.4 Hz, symmetric 82.6 Hz): dt_s = 0.81 / 1.01 ms
@@ -45,6 +46,10 @@ flutter:
   # symmetric 55 Hz mode grows at -0.0023 with 17 % of the record; the other modes passed over below
   # their in-vacuo damping were at most 0.0012 below it and held under 1 % of the record (weak anyway)
   unloaded_growth_tol: 5.0e-4
+  # a mode counts only if the record's later part (20 % of the window less) has it again: at M = 0.90
+  # and 0.95 the symmetric families' 6-period records gave growing poles beside the dominant decaying
+  # mode (zeta -0.05 to -0.07, 2-5 % of the record) where 16-period records decay throughout (README.md)
+  confirm_window: 0.2
   extra_order: 10        # pencil poles beyond 2 per mode: the critical damping changes by < 5e-4 from 6 to 26 here, 2 was an outlier (README.md)
   # the linear cross-check (--aero dlm, M < 1): 16 strips per root chord of span (12 per tail, 16 on the
   # fin), 12 chordwise boxes (a box edge on the rudder's hinge line at 75 % chord)

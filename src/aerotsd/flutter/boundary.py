@@ -135,6 +135,7 @@ def response_settings(f, mach: float, kept=None) -> ResponseSettings:
                             unloaded_frequency_tol=f.unloaded_frequency_tol,
                             unloaded_growth_tol=f.unloaded_growth_tol,
                             min_excitation=f.min_excitation, channel_floor=f.channel_floor,
+                            confirm_window=f.confirm_window, confirm_damping_tol=f.confirm_damping_tol,
                             pseudo_levels=f.pseudo_levels, s_top=f.s_top)
 
 

@@ -336,6 +336,8 @@ class ResponseSettings:
         well (:func:`split_weak`; 0 keeps every mode).
     channel_floor : coordinates whose weighted peak is below this times the largest are left out
         of the identification (round-off; :func:`identify_coupled_modes`).
+    confirm_window, confirm_damping_tol : modes not found again in the later part of the record
+        are passed over (:func:`split_unconfirmed`; None: no check).
     pseudo_levels, s_top : dual-time pseudo steps of the internal iterations (None: the
         defaults of ``aeroelastic_response``); max_inner should cover the pseudo-step cycle.
     """
@@ -358,6 +360,8 @@ class ResponseSettings:
     unloaded_growth_tol: float | None = None
     min_excitation: float = 8e-3
     channel_floor: float = 1e-6
+    confirm_window: float | None = None
+    confirm_damping_tol: float = 0.01
     pseudo_levels: int | None = None
     s_top: float | None = None
 
@@ -592,16 +596,27 @@ def identify_response(problem: FlutterProblem, smp: DampingSample, q: np.ndarray
     try:
         m_g = getattr(problem.model, "generalized_masses", None)
         weights = np.sqrt(np.ones_like(f) if m_g is None else np.asarray(m_g, float)) * 2.0 * math.pi * f
-        modes, amps = identify_coupled_modes(q, dt_s, order=2 * problem.model.n_modes + s.extra_order,
-                                             skip_fraction=s.skip_fraction, min_amplitude=s.min_amplitude,
-                                             f_range=(0.2 * f.min(), 2.0 * f.max()), weights=weights,
-                                             channel_floor=s.channel_floor)
+        kw = dict(order=2 * problem.model.n_modes + s.extra_order, min_amplitude=s.min_amplitude,
+                  f_range=(0.2 * f.min(), 2.0 * f.max()), weights=weights, channel_floor=s.channel_floor)
+        modes, amps = identify_coupled_modes(q, dt_s, skip_fraction=s.skip_fraction, **kw)
         if not modes:
             raise IdentificationError("no oscillatory mode above the amplitude threshold")
+        late = None
+        if s.confirm_window is not None:
+            skip = s.skip_fraction + s.confirm_window * (1.0 - s.skip_fraction)
+            try:
+                late, _ = identify_coupled_modes(q, dt_s, skip_fraction=skip, **kw)
+            except IdentificationError:
+                late = ()                                  # nothing confirmed: every mode kept below
     except IdentificationError as exc:
         smp.error = (diverged + "; " if diverged else "") + f"identification failed: {exc}"
         return smp
     modes, smp.unloaded = _split(problem, modes)
+    if late is not None:
+        confirmed, unresolved = split_unconfirmed(modes, late, s.confirm_damping_tol)
+        if confirmed:
+            modes = confirmed
+            smp.unloaded = tuple(sorted(smp.unloaded + unresolved, key=lambda m: m.frequency_hz))
     k = int(np.argmin([m.damping_ratio for m in modes]))
     crit = modes[k]
     if diverged:
@@ -612,6 +627,26 @@ def identify_response(problem: FlutterProblem, smp: DampingSample, q: np.ndarray
     smp.modes, smp.damping_ratio, smp.frequency_hz = modes, crit.damping_ratio, crit.frequency_hz
     smp.log_decrement_damping = _log_decrement_check(q, dt_s, modes + smp.unloaded, k, s.skip_fraction)
     return smp
+
+
+#: relative frequency within which a mode of the later window is the same mode (split_unconfirmed)
+CONFIRM_FREQUENCY_TOL = 0.03
+
+
+def split_unconfirmed(modes, late, damping_tol: float) -> tuple[tuple, tuple]:
+    """(confirmed, unresolved) modes of a record: confirmed when the identification of the
+    record's later part (``late``, :func:`identify_coupled_modes` with a larger skip) has a pole
+    within :data:`CONFIRM_FREQUENCY_TOL` in relative frequency and ``damping_tol`` in damping ratio.
+    A physical pole is the same in any window of its record; one the pencil adds to fit what no
+    pole describes (the non-exponential decay of a stronger mode, the start-up transient, or a
+    pair of modes the record is too short to separate: frequency resolution about 1/T) moves or
+    vanishes when the window changes, and as the least damped mode it would make the search cross
+    zero on it. A genuinely growing mode grows in the later window as well."""
+    def found(m):
+        return any(abs(p.frequency_hz / m.frequency_hz - 1.0) <= CONFIRM_FREQUENCY_TOL
+                   and abs(p.damping_ratio - m.damping_ratio) <= damping_tol for p in late)
+    ok = tuple(m for m in modes if found(m))
+    return ok, tuple(m for m in modes if not found(m))
 
 
 def split_weak(modes, min_excitation: float) -> tuple[tuple, tuple]:

@@ -141,11 +141,12 @@ NOT_IN_FINGERPRINT = (("flutter", "points"), ("flutter", "mach"), ("flutter", "d
 #: responses identified again (:data:`ANALYSIS_SETTINGS` give its analysis stamp).
 ANALYSIS_SETTINGS = tuple(("flutter", k) for k in (
     "skip_fraction", "extra_order", "min_excitation", "channel_floor", "unloaded_damping_tol",
-    "unloaded_frequency_tol", "unloaded_growth_tol", "growth", "max_bracket", "damping_tol", "speed_rtol", "max_samples"))
+    "unloaded_frequency_tol", "unloaded_growth_tol", "confirm_window", "confirm_damping_tol", "growth", "max_bracket", "damping_tol", "speed_rtol", "max_samples"))
 
 #: settings added since checkpoints were first written, left out of the stamp of those earlier files
 #: (:func:`legacy_fingerprint`)
-ADDED_SINCE_V1 = (("flutter", "extra_order"), ("flutter", "unloaded_growth_tol"))
+ADDED_SINCE_V1 = (("flutter", "extra_order"), ("flutter", "unloaded_growth_tol"), ("flutter", "confirm_window"),
+                  ("flutter", "confirm_damping_tol"))
 
 
 def _pop(d: dict, paths) -> dict:

@@ -249,6 +249,12 @@ class FlutterSpec(_Model):
     channel_floor: float = Field(1e-6, ge=0.0, lt=0.1, description="generalised coordinates whose peak (in modal "
                                  "energy units) is below this times the largest hold round-off only and are left "
                                  "out of the identification (0: every coordinate is used)")
+    confirm_window: float | None = Field(None, gt=0.0, lt=0.8, description="identify the record again without "
+                                         "this fraction of its identified window (the later part only): a mode not "
+                                         "found there again (within 3 % in frequency and confirm_damping_tol in "
+                                         "damping ratio) is not resolved by the record (e.g. a pole the pencil puts "
+                                         "beside a stronger one) and is not taken as critical (default: no check)")
+    confirm_damping_tol: float = Field(0.01, gt=0.0, lt=0.5, description="... damping-ratio tolerance of that check")
     growth: float = Field(1.1, gt=1.0, le=3.0, description="bracket expansion factor per step")
     max_bracket: int = Field(8, ge=1, le=50, description="bracket expansion steps, at most")
     damping_tol: float = Field(1e-3, gt=0.0, lt=0.5, description="refinement stops at |damping ratio| below this")
