@@ -46,7 +46,7 @@ flutter:
   # symmetric 55 Hz mode grows at -0.0023 with 17 % of the record; the other modes passed over below
   # their in-vacuo damping were at most 0.0012 below it and held under 1 % of the record (weak anyway)
   unloaded_growth_tol: 5.0e-4
-  # a mode counts only if the record's later part (20 % of the window less) has it again: at M = 0.90
+  # a growing mode counts only if the record's later part (20 % of the window less) has it again: at M = 0.90
   # and 0.95 the symmetric families' 6-period records gave growing poles beside the dominant decaying
   # mode (zeta -0.05 to -0.07, 2-5 % of the record) where 16-period records decay throughout (README.md)
   confirm_window: 0.2

@@ -35,11 +35,19 @@ def test_a_mode_is_confirmed_by_the_same_pole_in_the_later_window():
     assert [m.frequency_hz for m in ok] == [16.17, 27.07]
     # 15.72 Hz: its neighbour in frequency (16.16, 2.8 % away) differs by 0.099 in damping
     assert [m.frequency_hz for m in unresolved] == [15.72]
+    # a growing mode is confirmed by a growing pole within the bounds, not by a decaying one
+    assert split_unconfirmed((_mode(19.8, -0.009),), (_mode(19.9, -0.012),), 0.01)[0]
+    assert not split_unconfirmed((_mode(19.8, -0.009),), (_mode(19.9, +0.002),), 0.01)[0]
     # the frequency bound: 3 % (the tracking of a search moves further between speeds)
     f = 20.0 * (1 + 0.99 * CONFIRM_FREQUENCY_TOL)
-    assert split_unconfirmed((_mode(20.0, 0.0),), (_mode(f, 0.0),), 0.01)[0]
-    assert not split_unconfirmed((_mode(20.0, 0.0),), (_mode(20.0 * (1 + 1.01 * CONFIRM_FREQUENCY_TOL), 0.0),),
+    assert split_unconfirmed((_mode(20.0, -1e-3),), (_mode(f, 0.0),), 0.01)[0]
+    assert not split_unconfirmed((_mode(20.0, -1e-3),), (_mode(20.0 * (1 + 1.01 * CONFIRM_FREQUENCY_TOL), 0.0),),
                                  0.01)[0]
+    # decaying modes are kept unchecked: two coalescing modes a short record does not separate the
+    # same way in every window (the combined tail's symmetric 19.4 / 19.8 Hz pair at M = 0.90)
+    # cannot make a false crossing
+    assert split_unconfirmed((_mode(19.38, 3e-4), _mode(19.78, 0.057)), (_mode(40.7, 0.02),), 0.01) == \
+        ((_mode(19.38, 3e-4), _mode(19.78, 0.057)), ())
 
 
 def _problem(freqs, masses=None, **settings):
@@ -95,3 +103,20 @@ def test_the_tail_records_spurious_growing_pole_is_passed_over():
         smp = _identify(_problem(f, m, confirm_window=cw, **settings), short, dt_s)
         assert smp.damping_ratio > 0.0
         assert any(abs(u.frequency_hz - plain.frequency_hz) < 1e-9 for u in smp.unloaded)
+
+
+def test_a_change_of_the_identification_rules_reidentifies_saved_records(monkeypatch):
+    # the analysis stamp of a checkpoint holds the identification revision: a resumed search run
+    # by a package whose rules changed identifies its saved records again
+    from aerotsd.flutter import store
+
+    text = "flutter: {confirm_window: 0.2, extra_order: 10}\n"
+    a = store.analysis_stamp(text)
+    monkeypatch.setattr(store, "IDENTIFICATION_REVISION", store.IDENTIFICATION_REVISION + 1)
+    assert store.analysis_stamp(text) != a
+    monkeypatch.setattr(store, "IDENTIFICATION_REVISION", 1)      # before the revision: the old stamp
+    vals = [None if k != "confirm_window" and k != "extra_order" else {"confirm_window": 0.2, "extra_order": 10}[k]
+            for _, k in store.ANALYSIS_SETTINGS]
+    import hashlib
+    import json
+    assert store.analysis_stamp(text) == hashlib.sha256(json.dumps(vals).encode()).hexdigest()

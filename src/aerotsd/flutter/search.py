@@ -634,17 +634,19 @@ CONFIRM_FREQUENCY_TOL = 0.03
 
 
 def split_unconfirmed(modes, late, damping_tol: float) -> tuple[tuple, tuple]:
-    """(confirmed, unresolved) modes of a record: confirmed when the identification of the
-    record's later part (``late``, :func:`identify_coupled_modes` with a larger skip) has a pole
-    within :data:`CONFIRM_FREQUENCY_TOL` in relative frequency and ``damping_tol`` in damping ratio.
-    A physical pole is the same in any window of its record; one the pencil adds to fit what no
-    pole describes (the non-exponential decay of a stronger mode, the start-up transient, or a
-    pair of modes the record is too short to separate: frequency resolution about 1/T) moves or
-    vanishes when the window changes, and as the least damped mode it would make the search cross
-    zero on it. A genuinely growing mode grows in the later window as well."""
+    """(confirmed, unresolved) modes of a record: a growing mode (zeta < 0) is confirmed when the
+    identification of the record's later part (``late``, :func:`identify_coupled_modes` with a
+    larger skip) has a pole within :data:`CONFIRM_FREQUENCY_TOL` in relative frequency and
+    ``damping_tol`` in damping ratio; a decaying one is kept as it is. A physical pole is the same
+    in any window of its record; one the pencil adds to fit what no pole describes (the
+    non-exponential decay of a stronger mode, the start-up transient) moves or vanishes when the
+    window changes, and growing it would make the search cross zero where nothing grows. Decaying
+    modes are not checked: a short record does not separate two coalescing modes (frequency
+    resolution about 1/T) the same way in every window, and a decaying one cannot make a false
+    crossing."""
     def found(m):
-        return any(abs(p.frequency_hz / m.frequency_hz - 1.0) <= CONFIRM_FREQUENCY_TOL
-                   and abs(p.damping_ratio - m.damping_ratio) <= damping_tol for p in late)
+        return m.damping_ratio >= 0.0 or any(abs(p.frequency_hz / m.frequency_hz - 1.0) <= CONFIRM_FREQUENCY_TOL
+                                             and abs(p.damping_ratio - m.damping_ratio) <= damping_tol for p in late)
     ok = tuple(m for m in modes if found(m))
     return ok, tuple(m for m in modes if not found(m))
 

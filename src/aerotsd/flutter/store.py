@@ -182,8 +182,14 @@ def legacy_fingerprint(case_yaml: str, point) -> str:
     return fingerprint(case_yaml, point, _leave_out=NOT_IN_FINGERPRINT + ADDED_SINCE_V1)
 
 
+#: raised when the identification rules change in code, so that a resumed search identifies its
+#: saved records again (part of the analysis stamp; 1: the stamps written before it)
+IDENTIFICATION_REVISION = 2
+
+
 def analysis_stamp(case_yaml: str, point=None) -> str:
-    """sha256 of the case's :data:`ANALYSIS_SETTINGS` and the point's speed sweep."""
+    """sha256 of the case's :data:`ANALYSIS_SETTINGS`, the point's speed sweep and
+    :data:`IDENTIFICATION_REVISION`."""
     import yaml
 
     d = yaml.safe_load(case_yaml)
@@ -196,6 +202,8 @@ def analysis_stamp(case_yaml: str, point=None) -> str:
     sweep = getattr(point, "sweep", None)
     if sweep:
         vals.append([float(v) for v in sweep])
+    if IDENTIFICATION_REVISION > 1:
+        vals.append({"identification": IDENTIFICATION_REVISION})
     return hashlib.sha256(json.dumps(vals).encode()).hexdigest()
 
 

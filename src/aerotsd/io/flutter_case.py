@@ -250,8 +250,8 @@ class FlutterSpec(_Model):
                                  "energy units) is below this times the largest hold round-off only and are left "
                                  "out of the identification (0: every coordinate is used)")
     confirm_window: float | None = Field(None, gt=0.0, lt=0.8, description="identify the record again without "
-                                         "this fraction of its identified window (the later part only): a mode not "
-                                         "found there again (within 3 % in frequency and confirm_damping_tol in "
+                                         "this fraction of its identified window (the later part only): a growing mode "
+                                         "not found there again (within 3 % in frequency and confirm_damping_tol in "
                                          "damping ratio) is not resolved by the record (e.g. a pole the pencil puts "
                                          "beside a stronger one) and is not taken as critical (default: no check)")
     confirm_damping_tol: float = Field(0.01, gt=0.0, lt=0.5, description="... damping-ratio tolerance of that check")
