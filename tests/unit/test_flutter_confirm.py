@@ -1,9 +1,9 @@
 """The window check of the response identification (flutter.confirm_window, split_unconfirmed).
 
 A pole the matrix pencil adds to fit what no pole describes (the non-exponential decay of a
-stronger mode, a start-up transient, two modes closer than the record resolves, about 1/T) moves
-or vanishes when the identified window changes; a physical pole, growing or decaying, is the same
-in the record's later part. Tested: the rule itself, a synthetic record whose weak growing mode
+stronger mode, a start-up transient) moves or vanishes when the identified window changes; a
+physical pole is the same in the record's later part. Only growing modes are checked: they are
+the ones that make a false crossing. Tested: the rule itself, a synthetic record whose weak growing mode
 must be kept, and a response of the tail (tests/data/flutter/PROVENANCE.md) whose short record
 shows a spurious growing pole that a record 2.7 times longer proves absent.
 """

@@ -336,8 +336,8 @@ class ResponseSettings:
         well (:func:`split_weak`; 0 keeps every mode).
     channel_floor : coordinates whose weighted peak is below this times the largest are left out
         of the identification (round-off; :func:`identify_coupled_modes`).
-    confirm_window, confirm_damping_tol : modes not found again in the later part of the record
-        are passed over (:func:`split_unconfirmed`; None: no check).
+    confirm_window, confirm_damping_tol : growing modes not found again in the later part of the
+        record are passed over (:func:`split_unconfirmed`; None: no check).
     pseudo_levels, s_top : dual-time pseudo steps of the internal iterations (None: the
         defaults of ``aeroelastic_response``); max_inner should cover the pseudo-step cycle.
     """
@@ -601,18 +601,16 @@ def identify_response(problem: FlutterProblem, smp: DampingSample, q: np.ndarray
         modes, amps = identify_coupled_modes(q, dt_s, skip_fraction=s.skip_fraction, **kw)
         if not modes:
             raise IdentificationError("no oscillatory mode above the amplitude threshold")
-        late = None
-        if s.confirm_window is not None:
-            skip = s.skip_fraction + s.confirm_window * (1.0 - s.skip_fraction)
-            try:
-                late, _ = identify_coupled_modes(q, dt_s, skip_fraction=skip, **kw)
-            except IdentificationError:
-                late = ()                                  # nothing confirmed: every mode kept below
     except IdentificationError as exc:
         smp.error = (diverged + "; " if diverged else "") + f"identification failed: {exc}"
         return smp
     modes, smp.unloaded = _split(problem, modes)
-    if late is not None:
+    if s.confirm_window is not None and any(m.damping_ratio < 0.0 for m in modes):
+        skip = s.skip_fraction + s.confirm_window * (1.0 - s.skip_fraction)
+        try:
+            late, _ = identify_coupled_modes(q, dt_s, skip_fraction=skip, **kw)
+        except IdentificationError:
+            late = ()                                      # nothing confirmed: every mode kept below
         confirmed, unresolved = split_unconfirmed(modes, late, s.confirm_damping_tol)
         if confirmed:
             modes = confirmed
@@ -644,11 +642,10 @@ def split_unconfirmed(modes, late, damping_tol: float) -> tuple[tuple, tuple]:
     modes are not checked: a short record does not separate two coalescing modes (frequency
     resolution about 1/T) the same way in every window, and a decaying one cannot make a false
     crossing."""
-    def found(m):
-        return m.damping_ratio >= 0.0 or any(abs(p.frequency_hz / m.frequency_hz - 1.0) <= CONFIRM_FREQUENCY_TOL
-                                             and abs(p.damping_ratio - m.damping_ratio) <= damping_tol for p in late)
-    ok = tuple(m for m in modes if found(m))
-    return ok, tuple(m for m in modes if not found(m))
+    found = [m.damping_ratio >= 0.0 or any(abs(p.frequency_hz / m.frequency_hz - 1.0) <= CONFIRM_FREQUENCY_TOL
+                                           and abs(p.damping_ratio - m.damping_ratio) <= damping_tol for p in late)
+             for m in modes]
+    return (tuple(m for m, ok in zip(modes, found) if ok), tuple(m for m, ok in zip(modes, found) if not ok))
 
 
 def split_weak(modes, min_excitation: float) -> tuple[tuple, tuple]:
