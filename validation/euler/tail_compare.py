@@ -1,7 +1,7 @@
 """The TSD tail against the Euler reference at the seed's stations (issue 13, acceptance 2 and 3).
 
     python validation/euler/tail_compare.py [--mesh coarse] [--mach 0.90 0.95] [--plot DIR]
-        [--json validation/euler/reference/tail/tsd_vs_euler_tail.json]
+        [--json validation/euler/reference/tail/tsd_vs_euler_tail[_<mesh>].json]
 
 For each Mach number with a committed Euler CSV (``reference/tail/tail_<M>_<mesh>.csv``, written
 by ``tail3d.py extract``) the TSD tail of ``examples/tail/steady_M0xx.yaml`` is run (NASA Ames
@@ -155,10 +155,13 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--mesh", default="coarse")
     ap.add_argument("--mach", type=float, nargs="+", default=[0.90, 0.95])
-    ap.add_argument("--json", type=Path, default=REFERENCE / "tsd_vs_euler_tail.json")
+    ap.add_argument("--json", type=Path, default=None,
+                    help="default: reference/tail/tsd_vs_euler_tail.json (coarse), tsd_vs_euler_tail_<mesh>.json")
     ap.add_argument("--plot", type=Path, default=None)
     ap.add_argument("--reference", type=Path, default=REFERENCE, help="folder of the Euler station CSVs")
     a = ap.parse_args(argv)
+    tag = "" if a.mesh == "coarse" else f"_{a.mesh}"
+    a.json = a.json or REFERENCE / f"tsd_vs_euler_tail{tag}.json"
     report = {}
     for mach in a.mach:
         path = a.reference / f"tail_M{round(100 * mach):03d}_{a.mesh}.csv"
@@ -175,7 +178,7 @@ def main(argv=None) -> int:
                                      interference=interference(mach, euler, res))
         if a.plot is not None:
             a.plot.mkdir(parents=True, exist_ok=True)
-            plot(mach, euler, res, a.plot / f"tail_euler_M{round(100 * mach):03d}.png")
+            plot(mach, euler, res, a.plot / f"tail_euler_M{round(100 * mach):03d}{tag}.png")
     if not report:
         return 1
     a.json.parent.mkdir(parents=True, exist_ok=True)

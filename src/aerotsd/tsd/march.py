@@ -55,7 +55,7 @@ class SteadyHistory:
     iterations: int = 0
     wall_time: float = 0.0
     time_step: float | None = None   # method "time": the final step (halved while inner iterations stall)
-    block_drop: tuple = ()           # several blocks: each block's residual over its first one
+    block_drop: tuple = ()           # several blocks: each block's residual over its largest (_steady_loop)
     restarts: list = field(default_factory=list)   # pseudo: (iteration, back to, s_max factor) per restart
 
 
@@ -191,15 +191,18 @@ RESTART_GROWTH = 1e3
 
 def _steady_loop(solver, c, h, dts, sch, log):
     """Pseudo-time iterations until the RMS residual has dropped by ``c.tol``; with several
-    blocks, until it has in every block (each against its own first residual).
+    blocks, until it has in every block, each against its own largest residual so far (a block
+    that starts at rest, its first residual at round-off, is loaded later through its interfaces),
+    counted at least ``c.tol`` times the largest of all blocks' (a block the others never load
+    then needs only a residual below tol^2 of theirs).
 
     On a blow-up (residual RESTART_GROWTH times its lowest, or a non-finite update) the iteration
     goes back to the state of the lowest residual with the largest pseudo step halved (the steady
     state does not depend on it), at most ``c.restarts`` times; then it stops with the error.
     """
     r_first = None
-    b_first = None
-    best = None                  # (rms, iteration, state) of the lowest residual so far
+    b_peak = None
+    best = None                  # (rms, iteration, state, block peaks) of the lowest residual so far
     s_scale, restarts = 1.0, 0
     s_min = float(dts[0])
 
@@ -229,18 +232,20 @@ def _steady_loop(solver, c, h, dts, sch, log):
         h.max.append(info.max)
         h.iterations = it + 1
         r_first = info.rms if r_first is None else r_first
-        if info.block_rms:
-            b = np.array(info.block_rms)
-            b_first = b if b_first is None else b_first
-            h.block_drop = tuple(float(v) for v in b / np.where(b_first > 0, b_first, 1.0))
         if best is not None and not info.rms <= RESTART_GROWTH * best[0]:
             if restart(it, info.rms, info.argmax):
+                b_peak = best[3]        # the blow-up's residuals are no reference
                 continue
+        if info.block_rms:
+            b = np.array(info.block_rms)
+            b_peak = b if b_peak is None else np.maximum(b_peak, b)
+            ref = np.maximum(b_peak, c.tol * b_peak.max())
+            h.block_drop = tuple(float(v) for v in b / np.where(ref > 0, ref, 1.0))
         if r_first > 0 and not info.rms <= c.growth_limit * r_first:
             raise SolverDivergence(info.block or solver.name, 0, it, info.argmax, info.rms,
                                    "lower steady.s_max (the largest pseudo time step)")
         if best is None or info.rms < best[0]:
-            best = (info.rms, it, solver.get_state())
+            best = (info.rms, it, solver.get_state(), b_peak)
         if log and it % 100 == 0:
             log(f"  iter {it:5d}  rms {info.rms:.3e}  max {info.max:.3e} at {info.argmax}")
         done = max(h.block_drop) < c.tol if info.block_rms else info.rms < c.tol * r_first
