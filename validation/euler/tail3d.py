@@ -540,12 +540,15 @@ def station_monitor(case_path: Path, blocks: dict, mach: float):
     return f
 
 
-def run(keys, mesh: str, log=print, procs: int = 1, min_iterations: int | None = None) -> None:
+def run(keys, mesh: str, log=print, procs: int = 1, min_iterations: int | None = None,
+        max_iterations: int | None = None) -> None:
     """Each case to convergence, one after the other; ``procs`` > 1 runs decomposed with mpirun
     (foam.run_solver), the decomposition kept between sittings. ``min_iterations`` overrides
-    RUNS[mesh]'s (continue a run that the shock criterion stopped while the wall Cp still moved)."""
+    RUNS[mesh]'s (continue a run that the shock criterion stopped while the wall Cp still moved),
+    ``max_iterations`` its limit (continue one that reached it while its shocks still moved)."""
     env = foam.foam_env()
     spec = RUNS[mesh] if min_iterations is None else replace(RUNS[mesh], min_iterations=min_iterations)
+    spec = spec if max_iterations is None else replace(spec, max_iterations=max_iterations)
     for key in keys:
         d = setup(key, mesh, log)
         case, _, blocks = load_tail(CASES[key])
@@ -758,12 +761,15 @@ def main(argv=None) -> int:
     ap.add_argument("--procs", type=int, default=1, help="run: MPI processes (1: serial; 2: both cores)")
     ap.add_argument("--min-iterations", type=int, default=None,
                     help="run: iterations before the shock criterion may stop it (default: the mesh's)")
+    ap.add_argument("--max-iterations", type=int, default=None,
+                    help="run: the iteration limit (default: the mesh's)")
     ap.add_argument("-o", "--out", type=Path, default=None)
     ap.add_argument("--background", action="store_true", help="detach; log to out/euler_tail/driver.log")
     a = ap.parse_args(argv)
     keys = a.case or list(CASES)
     if a.background:
         extra = [] if a.min_iterations is None else ["--min-iterations", str(a.min_iterations)]
+        extra += [] if a.max_iterations is None else ["--max-iterations", str(a.max_iterations)]
         return foam.detach([sys.executable, __file__, a.action, "--case", *keys, "--mesh", a.mesh,
                             "--iterations", str(a.iterations), "--procs", str(a.procs), *extra], OUT)
     log = lambda s: print(time.strftime("%H:%M:%S"), s, flush=True)  # noqa: E731
@@ -779,7 +785,7 @@ def main(argv=None) -> int:
         for k in keys:
             setup(k, a.mesh, log)
     elif a.action == "run":
-        run(keys, a.mesh, log, a.procs, a.min_iterations)
+        run(keys, a.mesh, log, a.procs, a.min_iterations, a.max_iterations)
     elif a.action == "extract":
         extract(keys, a.mesh, a.out or REFERENCE, log)
     elif a.action == "feasibility":
