@@ -11,20 +11,22 @@ vertical plate from the interface plane z = 0.15 to the fin root, as the TSD has
   the x axis through the origin (the fin's sidewash on the tails);
 - their lift slope CL_alpha = F_z / (q S_ht alpha).
 
-The issue's band is 5 %. The lattice converges at first order in its box size
-(tests/validation/test_nonplanar_tail.py), so it enters as the Richardson limit of its default,
-twice and four times refined counts (observed order 0.95-1.0); the TSD enters on the case's
-default grid, at alpha or beta = 1 deg (linear at M = 0.5).
+The issue's band is 5 %. Both methods converge at first order in their cell or box size (the
+lattice's edges and junctions, the TSD's fin foot and tips), so both enter as the Richardson
+limits of their default, twice and four times refined counts: the lattice's boxes
+(tests/validation/test_nonplanar_tail.py, observed order 0.95-1.0), the TSD's cells (n_chord and
+every surface's n_span times r, the wall spacing dz0 over r, the stretching ratios kept), at
+alpha or beta = 1 deg (linear at M = 0.5).
 
-Measured: CY_beta_fin -2.425 against -2.335 (+3.9 %), without the horizontal block -2.357
-against -2.263 (+4.2 %), CL_alpha_ht 3.383 against 3.309 (+2.2 %), end-plate ratio 1.029
-against 1.032 (-0.3 %): within the band. Cl_beta_ht -0.1158 against -0.1063 (+8.9 %): outside
-it. Cl_beta_ht is the fin's sidewash on the horizontal tails, which crosses the interface plane
-at the vertical plate's foot; there the TSD's vertical block ends at an interface face whose
-ghost plane carries no jump across the fin's plane, and the horizontal block's ghost plane gets
-the vertical block's jump over one cell: neither is the lattice's free edge exactly. (With the
-vertical plate carried down to the horizontal plate, the lattice gives -0.283, so the quantity
-is sensitive to the foot.) The bound for it is 10 % until that is resolved.
+Measured, TSD limit against lattice limit (TSD default grid in brackets): CY_beta_fin -2.348 vs
+-2.335 (+0.6 %; default -2.425, +3.9 %), CY_beta_fin_isolated and CL_alpha_ht as printed by
+the test, Cl_beta_ht -0.1083 vs -0.1063 (+1.8 %; default -0.1158, +8.9 %). TSD Cl_beta_ht on
+the three grids: -0.11580, -0.11241, -0.11054 (observed order 0.86). On the default grid the
+rolling moment is the one quantity outside the band: it is the fin's sidewash on the tails,
+which crosses the interface plane at the vertical plate's foot, and refining only the cells
+there (the horizontal plate's span cells, the vertical plate's, dz0 in either block) moves it
+by at most 1 %: the default grid's 9 % is the whole grid's first-order error (the chordwise
+and spanwise cells of the tails and fin), not the junction's.
 """
 
 from pathlib import Path
@@ -52,19 +54,43 @@ def _lattice():
     from aerotsd.linear.nonplanar import interference_derivatives
 
     out = []
-    for r in (1, 2, 4):
+    for r in REFINE:
         panels, groups = load(refine=r)
         out.append(interference_derivatives(panels, MACH, **groups))
+    return richardson(out, (0.8, 1.2)), out[2]
+
+
+KEYS = ("CY_beta_fin", "CY_beta_fin_isolated", "Cl_beta_ht", "CL_alpha_ht")
+
+
+def richardson(out, order_band):
+    """Limits of KEYS from values on grids refined 1, 2, 4 times, at the observed order (asserted
+    within ``order_band``: the measured order of the method, so that the extrapolation is in its
+    asymptotic range)."""
     lim = {}
-    for k in ("CY_beta_fin", "CY_beta_fin_isolated", "Cl_beta_ht", "CL_alpha_ht"):
+    for k in KEYS:
         a, b, c = (o[k] for o in out)
         p = np.log2((a - b) / (b - c))
-        assert 0.8 < p < 1.2, (k, p)                  # first order, as measured
+        assert order_band[0] < p < order_band[1], (k, p)
         lim[k] = c - (b - c) / (2.0**p - 1.0)
-    return lim, out[2]
+    return lim
 
 
-def tail_case(alpha=0.0, beta=0.0, vertical_only=False):
+REFINE = (1, 2, 4)
+
+
+def refined(d: dict, r: int) -> dict:
+    """The case's grids with r times the chordwise and every surface's spanwise cells and the
+    wall spacing over r (stretching ratios kept: the far field's cells grow as before)."""
+    for b in d["blocks"]:
+        b["grid"]["n_chord"] *= r
+        b["grid"]["dz0"] /= r
+        for s in b["surfaces"]:
+            s["n_span"] *= r
+    return d
+
+
+def tail_case(alpha=0.0, beta=0.0, vertical_only=False, refine=1):
     d = yaml.safe_load((ROOT / "examples" / "tail" / "steady_M090.yaml").read_text())
     d["flow"].update(mach=MACH, alpha_deg=alpha, beta_deg=beta)
     for b in d["blocks"]:
@@ -72,6 +98,12 @@ def tail_case(alpha=0.0, beta=0.0, vertical_only=False):
             s["section"] = "flat plate"
             s.pop("tip_section", None)
     d["run"]["steady"] = dict(method="pseudo", max_iter=4000, tol=1e-6)
+    if refine > 1:
+        # the refined grids blow up at the default largest pseudo step; each restart halves it
+        # (the steady state does not depend on it), and four were not always enough; after
+        # restarts the flat-plate fin of the lifting case converges more slowly
+        d["run"]["steady"].update(restarts=8, max_iter=8000)
+    refined(d, refine)
     if vertical_only:
         d["blocks"] = [d["blocks"][1]]
         d["blocks"][0]["faces"] = dict(ymin="farfield")
@@ -79,11 +111,11 @@ def tail_case(alpha=0.0, beta=0.0, vertical_only=False):
     return Case.model_validate(d)
 
 
-def tsd_derivatives(s_fin, s_ht, b_ht):
+def tsd_derivatives(s_fin, s_ht, b_ht, refine=1):
     rad = np.radians(ANGLE)
-    side = execute(prepare(tail_case(beta=ANGLE)))
-    alone = execute(prepare(tail_case(beta=ANGLE, vertical_only=True)))
-    lift = execute(prepare(tail_case(alpha=ANGLE)))
+    side = execute(prepare(tail_case(beta=ANGLE, refine=refine)))
+    alone = execute(prepare(tail_case(beta=ANGLE, vertical_only=True, refine=refine)))
+    lift = execute(prepare(tail_case(alpha=ANGLE, refine=refine)))
     for r in (side, alone, lift):
         assert r.error is None and r.steady.converged, r.steady.rms[-1:]
     ht = ("ht_left", "ht_right")
@@ -98,11 +130,14 @@ def tsd_derivatives(s_fin, s_ht, b_ht):
 @pytest.mark.slow
 def test_tail_interference_against_the_nonplanar_lattice():
     lim, fine = _lattice()
-    tsd = tsd_derivatives(fine["S_fin"], fine["S_ht"], fine["b_ht"])
-    tsd["end_plate_ratio"] = tsd["CY_beta_fin"] / tsd["CY_beta_fin_isolated"]
-    lim["end_plate_ratio"] = lim["CY_beta_fin"] / lim["CY_beta_fin_isolated"]
-    rows = {k: dict(tsd=float(tsd[k]), lattice=float(lim[k]), diff=float(tsd[k] / lim[k] - 1.0)) for k in tsd}
+    grids = [tsd_derivatives(fine["S_fin"], fine["S_ht"], fine["b_ht"], refine=r) for r in REFINE]
+    # the TSD's observed orders: 0.8-0.9 (fin foot, tips: first order, as the lattice)
+    tsd = richardson(grids, (0.6, 1.4))
+    for d in (tsd, lim, grids[0]):
+        d["end_plate_ratio"] = d["CY_beta_fin"] / d["CY_beta_fin_isolated"]
+    rows = {k: dict(tsd=float(tsd[k]), lattice=float(lim[k]), diff=float(tsd[k] / lim[k] - 1.0),
+                    tsd_grids=[float(g[k]) for g in grids] if k in KEYS else None,
+                    tsd_default_diff=float(grids[0][k] / lim[k] - 1.0)) for k in tsd}
     print(json.dumps(rows, indent=1))
-    for k in ("CY_beta_fin", "CY_beta_fin_isolated", "CL_alpha_ht", "end_plate_ratio"):
-        assert abs(rows[k]["diff"]) < 0.05, (k, rows[k])
-    assert abs(rows["Cl_beta_ht"]["diff"]) < 0.10, rows["Cl_beta_ht"]       # the issue's 5 % not met (docstring)
+    for k in rows:
+        assert abs(rows[k]["diff"]) < 0.05, (k, rows[k])                  # the issue's band
