@@ -22,11 +22,11 @@ Measured, TSD limit against lattice limit (TSD default grid in brackets): CY_bet
 -2.335 (+0.6 %; default +3.9 %), CY_beta_fin_isolated -2.277 vs -2.262 (+0.7 %; +4.2 %),
 CL_alpha_ht 3.322 vs 3.308 (+0.4 %; +2.3 %), end-plate ratio 1.031 vs 1.032 (-0.1 %), Cl_beta_ht
 -0.1082 vs -0.1063 (+1.8 %; default -0.1158, +8.9 %). TSD Cl_beta_ht on the three grids:
--0.11580, -0.11241, -0.11053 (observed order 0.86). 18 minutes here with two other jobs on the machine (the four-times refined
-TSD grids have 1.0 and 0.76 million cells in the two blocks). On the default grid the
-rolling moment is the one quantity outside the band: it is the fin's sidewash on the tails,
-which crosses the interface plane at the vertical plate's foot, and refining only the cells
-there (the horizontal plate's span cells, the vertical plate's, dz0 in either block) moves it
+-0.11580, -0.11241, -0.11053 (observed order 0.86). 18 minutes here with two other jobs on the
+machine (the four-times refined TSD grids have 1.0 and 0.76 million cells in the two blocks).
+On the default grid the rolling moment is the one quantity outside the band: it is the fin's
+sidewash on the tails, which crosses the interface plane at the vertical plate's foot, and
+refining only the cells there (the horizontal plate's span cells, the vertical plate's, dz0 in either block) moves it
 by 1.1 % at most: the default grid's 9 % is the whole grid's first-order error (the chordwise
 and spanwise cells of the tails and fin), not the junction's.
 """
@@ -45,6 +45,7 @@ from aerotsd.run import execute, prepare
 ROOT = Path(__file__).resolve().parents[2]
 MACH = 0.5
 ANGLE = 1.0     # deg
+REFINE = (1, 2, 4)   # grid refinement factors of both methods' Richardson limits
 
 
 def _lattice():
@@ -76,9 +77,6 @@ def richardson(out, order_band):
         assert order_band[0] < p < order_band[1], (k, p)
         lim[k] = c - (b - c) / (2.0**p - 1.0)
     return lim
-
-
-REFINE = (1, 2, 4)
 
 
 def refined(d: dict, r: int) -> dict:
